@@ -1,2 +1,67 @@
-//! Dynamic epistemic logic: Kripke models, event models, product update and knowledge operators.
+//! Dynamic epistemic logic done properly and fast: Kripke models, event models, product
+//! update, knowledge operators, frame checks with a vacuity audit, and bisimulation
+//! contraction.
+//!
+//! # Bird's-eye view
+//!
+//! - A [`Vocabulary`] interns agents and ground atoms; ids are `#[repr(transparent)]` newtypes
+//!   ([`AgentId`], [`AtomId`], [`WorldId`], [`EventId`]).
+//! - A [`KripkeModel`] (W, R, V, W_d) keeps valuations as bitsets and each agent's relation in
+//!   compressed sparse rows; relations are general (not necessarily reflexive or serial).
+//! - A [`Formula`] is evaluated bottom-up into a [`WorldSet`] ([`KripkeModel::extension`]).
+//! - An [`EventModel`] is applied by product update ([`KripkeModel::update`]), whose result
+//!   splits into outcomes by designated event ([`Update::outcomes`]).
+//! - [`KripkeModel::contract`] and [`KripkeModel::canonical`] recognise equal epistemic states.
+//! - [`frames`] checks seriality and S5, and audits knowledge that holds only vacuously.
+//!
+//! # Example
+//!
+//! ```
+//! use del_core::{action_type::public_announcement, Formula, ModelBuilder, Vocabulary};
+//! use std::sync::Arc;
+//!
+//! let mut v = Vocabulary::new();
+//! let a = v.add_agent("a").unwrap();
+//! let p = v.add_atom("p", &[]).unwrap();
+//! let v = Arc::new(v);
+//! let mut b = ModelBuilder::new(v.clone());
+//! let w0 = b.add_world([p]);
+//! let w1 = b.add_world([]);
+//! b.add_class(a, &[w0, w1]);
+//! b.designate(w0);
+//! let m = b.build().unwrap();
+//! let knows_p = Formula::knows(a, Formula::atom(p));
+//! assert!(!m.satisfies(&knows_p).unwrap());
+//!
+//! let announce_p = public_announcement("announce_p", v, Formula::atom(p)).unwrap();
+//! let after = m.update(&announce_p).unwrap().expect("p holds, so it can be announced");
+//! assert!(after.model.satisfies(&knows_p).unwrap());
+//! assert_eq!(after.model.num_worlds(), 1);
+//! ```
 #![deny(missing_docs)]
+
+pub mod action_type;
+mod check;
+pub mod error;
+mod event;
+mod formula;
+mod ids;
+mod model;
+mod sets;
+mod update;
+mod vocab;
+mod wellformed;
+
+pub use action_type::{ActionKind, ActionType, Observer, ObserverRule, Visibility};
+pub use error::{
+    CheckError, CheckErrorKind, EventError, EventErrorKind, ModelError, ModelErrorKind, ParseError,
+    ParseErrorKind, VocabError, VocabErrorKind,
+};
+pub use event::{Event, EventModel, EventModelBuilder, Frame, Observability};
+pub use formula::{Formula, Group};
+pub use ids::{AgentId, AtomId, EventId, FrameId, WorldId};
+pub use model::{KripkeModel, ModelBuilder, Relation, Valuations};
+pub use sets::{DenseId, EventSet, IdSet, WorldSet};
+pub use update::{Applicability, ObservabilitySemantics, Outcome, Update, UpdateConfig};
+pub use vocab::{AtomName, Vocabulary};
+pub use wellformed::{check_formula, MAX_FORMULA_DEPTH};

@@ -1,0 +1,262 @@
+//! Bottom-up model checking: a formula's extension as a bitset over the worlds of a model.
+//!
+//! Each subformula is evaluated once over all worlds, so evaluation is linear in the size of
+//! the formula times the size of the model for every operator but the dynamic ones, which
+//! build an updated model (see each operator's `# Complexity`).
+
+use crate::error::{CheckError, CheckErrorKind};
+use crate::event::EventModel;
+use crate::formula::{Formula, Group};
+use crate::ids::{AgentId, WorldId};
+use crate::model::KripkeModel;
+use crate::sets::WorldSet;
+use crate::update;
+use crate::wellformed::check_formula;
+use smallvec::SmallVec;
+
+impl KripkeModel {
+    /// The extension of `formula`: the set of worlds where it holds.
+    ///
+    /// # Complexity
+    ///
+    /// For a formula without dynamic modalities, O(|φ| · (|W| + Σ_a |R_a|)) time: K_a and
+    /// Kw_a scan each successor list once, D_G merges the members' lists, and C_G is one
+    /// backward reachability over the union of the members' relations. [E, e]ψ builds the full
+    /// product M ⊗ E (O(|W|·|E|) worlds) and evaluates ψ there; [!ψ]φ restricts M to ψ.
+    ///
+    /// # Errors
+    ///
+    /// A [`CheckError`] if the formula mentions an agent, atom or event the model's vocabulary
+    /// does not have, an empty group, or is nested deeper than
+    /// [`MAX_FORMULA_DEPTH`](crate::MAX_FORMULA_DEPTH).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use del_core::{Formula, Group, ModelBuilder, Vocabulary};
+    /// use std::sync::Arc;
+    ///
+    /// let mut v = Vocabulary::new();
+    /// let (a, b) = (v.add_agent("a").unwrap(), v.add_agent("b").unwrap());
+    /// let p = v.add_atom("p", &[]).unwrap();
+    /// let mut m = ModelBuilder::new(Arc::new(v));
+    /// let (w0, w1, w2) = (m.add_world([p]), m.add_world([p]), m.add_world([]));
+    /// m.add_class(a, &[w0, w1]);
+    /// m.add_class(a, &[w2]);
+    /// m.add_class(b, &[w0]);
+    /// m.add_class(b, &[w1, w2]);
+    /// m.designate(w0);
+    /// let m = m.build().unwrap();
+    /// let ka = m.extension(&Formula::knows(a, Formula::atom(p))).unwrap();
+    /// assert_eq!(ka.iter().collect::<Vec<_>>(), [w0, w1]);
+    /// // w0 ⊨ K_a K_b p but not C_{a,b} p: b at w1 considers w2 possible.
+    /// let c = Formula::common(Group::of([a, b]), Formula::atom(p));
+    /// assert!(!m.holds_at(w0, &c).unwrap());
+    /// ```
+    pub fn extension(&self, formula: &Formula) -> Result<WorldSet, CheckError> {
+        check_formula(&self.vocab, formula)?;
+        Ok(self.eval(formula))
+    }
+
+    /// Whether `formula` holds at every designated world (the model "satisfies" it).
+    ///
+    /// # Errors
+    ///
+    /// As [`extension`](Self::extension).
+    pub fn satisfies(&self, formula: &Formula) -> Result<bool, CheckError> {
+        Ok(self.designated.is_subset(&self.extension(formula)?))
+    }
+
+    /// Whether `formula` holds at world `w`.
+    ///
+    /// # Errors
+    ///
+    /// As [`extension`](Self::extension), and [`CheckErrorKind::UnknownWorld`] if `w` is not a
+    /// world of the model.
+    pub fn holds_at(&self, w: WorldId, formula: &Formula) -> Result<bool, CheckError> {
+        if w.index() >= self.num_worlds() {
+            return Err(CheckError::new(CheckErrorKind::UnknownWorld, w.to_string()));
+        }
+        Ok(self.extension(formula)?.contains(w))
+    }
+
+    /// The extension of a formula already checked against the vocabulary.
+    pub(crate) fn eval(&self, formula: &Formula) -> WorldSet {
+        let n = self.num_worlds();
+        match formula {
+            Formula::True => WorldSet::full(n),
+            Formula::False => WorldSet::empty(n),
+            Formula::Atom(p) => {
+                WorldSet::from_ids(n, self.worlds().filter(|&w| self.valuations.holds(w, *p)))
+            }
+            Formula::Not(f) => {
+                let mut s = self.eval(f);
+                s.complement();
+                s
+            }
+            Formula::And(fs) => fs.iter().fold(WorldSet::full(n), |mut acc, f| {
+                if !acc.is_empty() {
+                    acc.intersect_with(&self.eval(f));
+                }
+                acc
+            }),
+            Formula::Or(fs) => fs.iter().fold(WorldSet::empty(n), |mut acc, f| {
+                acc.union_with(&self.eval(f));
+                acc
+            }),
+            Formula::Implies(a, b) => {
+                let mut s = self.eval(a);
+                s.complement();
+                s.union_with(&self.eval(b));
+                s
+            }
+            Formula::Iff(a, b) => {
+                let mut s = self.eval(a);
+                s.symmetric_difference_with(&self.eval(b));
+                s.complement();
+                s
+            }
+            Formula::OneOf(fs) => {
+                let (mut once, mut twice) = (WorldSet::empty(n), WorldSet::empty(n));
+                for f in fs {
+                    let s = self.eval(f);
+                    let mut both = once.clone();
+                    both.intersect_with(&s);
+                    twice.union_with(&both);
+                    once.union_with(&s);
+                }
+                once.difference_with(&twice);
+                once
+            }
+            Formula::Knows(a, f) => self.box_of(*a, &self.eval(f)),
+            Formula::KnowsWhether(a, f) => {
+                let s = self.eval(f);
+                WorldSet::from_ids(
+                    n,
+                    self.worlds().filter(|&w| {
+                        let succ = self.successors(*a, w);
+                        succ.iter().all(|&v| s.contains(v)) || succ.iter().all(|&v| !s.contains(v))
+                    }),
+                )
+            }
+            Formula::Everybody(g, f) => {
+                let s = self.eval(f);
+                self.members(g).iter().fold(WorldSet::full(n), |mut acc, &a| {
+                    acc.intersect_with(&self.box_of(a, &s));
+                    acc
+                })
+            }
+            Formula::Distributed(g, f) => self.distributed_box(&self.members(g), &self.eval(f)),
+            Formula::Common(g, f) => self.common_box(&self.members(g), &self.eval(f)),
+            Formula::After {
+                action,
+                event,
+                body,
+            } => self.after(action, *event, body),
+            Formula::Announce(announced, body) => {
+                let keep = self.eval(announced);
+                let (restricted, old_of_new) = self.restrict_allowing_empty(&keep);
+                let inner = restricted.eval(body);
+                let mut result = keep.clone();
+                result.complement();
+                for new in inner.iter() {
+                    result.insert(old_of_new[new.index()]);
+                }
+                result
+            }
+        }
+    }
+
+    pub(crate) fn members(&self, group: &Group) -> SmallVec<[AgentId; 4]> {
+        group.members(self.vocab.num_agents())
+    }
+
+    /// {w : R_a(w) ⊆ s}.
+    pub(crate) fn box_of(&self, a: AgentId, s: &WorldSet) -> WorldSet {
+        WorldSet::from_ids(
+            self.num_worlds(),
+            self.worlds()
+                .filter(|&w| self.successors(a, w).iter().all(|&v| s.contains(v))),
+        )
+    }
+
+    /// The worlds every member of `group` considers possible together at `w` (distributed
+    /// knowledge's accessibility): the
+    /// intersection of their successor lists, in increasing order.
+    ///
+    /// # Complexity
+    ///
+    /// O(Σ_{a∈G} |R_a(w)| · log |R_a(w)|).
+    #[must_use]
+    pub fn joint_successors(&self, group: &[AgentId], w: WorldId) -> Vec<WorldId> {
+        let Some((&first, rest)) = group.split_first() else {
+            return Vec::new();
+        };
+        let mut joint: Vec<WorldId> = self.successors(first, w).to_vec();
+        for &a in rest {
+            let other = self.successors(a, w);
+            joint.retain(|v| other.binary_search(v).is_ok());
+        }
+        joint
+    }
+
+    /// {w : ⋂_{a∈G} R_a(w) ⊆ s}.
+    fn distributed_box(&self, group: &[AgentId], s: &WorldSet) -> WorldSet {
+        WorldSet::from_ids(
+            self.num_worlds(),
+            self.worlds().filter(|&w| {
+                self.joint_successors(group, w)
+                    .iter()
+                    .all(|&v| s.contains(v))
+            }),
+        )
+    }
+
+    /// The worlds from which every path of one or more steps through the members' relations
+    /// stays inside `s`: the complement of the worlds that reach a world outside `s`.
+    fn common_box(&self, group: &[AgentId], s: &WorldSet) -> WorldSet {
+        let n = self.num_worlds();
+        let predecessors = self.union_predecessors(group);
+        let mut reaches_bad = WorldSet::empty(n);
+        let mut expanded = WorldSet::empty(n);
+        let mut stack: Vec<WorldId> = Vec::new();
+        for w in self.worlds().filter(|&w| !s.contains(w)) {
+            expanded.insert(w);
+            stack.push(w);
+        }
+        while let Some(v) = stack.pop() {
+            for &u in &predecessors[v.index()] {
+                reaches_bad.insert(u);
+                if expanded.insert(u) {
+                    stack.push(u);
+                }
+            }
+        }
+        reaches_bad.complement();
+        reaches_bad
+    }
+
+    /// For each world, the worlds that reach it in one step of some member's relation.
+    fn union_predecessors(&self, group: &[AgentId]) -> Vec<Vec<WorldId>> {
+        let mut preds = vec![Vec::new(); self.num_worlds()];
+        for &a in group {
+            for (from, to) in self.relation(a).edges() {
+                preds[to.index()].push(from);
+            }
+        }
+        preds
+    }
+
+    /// {w : w ⊭ pre(e), or (w, e) ⊨ body in the full product M ⊗ E}.
+    fn after(&self, action: &EventModel, event: crate::ids::EventId, body: &Formula) -> WorldSet {
+        let full = update::full_product(self, action);
+        let inner = full.model.eval(body);
+        let mut result = WorldSet::full(self.num_worlds());
+        for (new, &(w, e)) in full.origin.iter().enumerate() {
+            if e == event && !inner.contains(WorldId::new(new)) {
+                result.remove(w);
+            }
+        }
+        result
+    }
+}

@@ -1,0 +1,712 @@
+//! Kripke models (W, R, V, W_d): worlds with bitset valuations, one compact relation per agent,
+//! and a non-empty set of designated worlds.
+//!
+//! Relations are general: nothing requires them to be reflexive, serial or an equivalence
+//! (see [`crate::frames`] for those checks). That generality is the point of the report's
+//! Section 5, where product update leaves an agent with no accessible world.
+
+use crate::error::{ModelError, ModelErrorKind};
+use crate::ids::{AgentId, AtomId, WorldId};
+use crate::sets::WorldSet;
+use crate::vocab::Vocabulary;
+use rustc_hash::FxHashMap;
+use std::borrow::Cow;
+use std::sync::Arc;
+
+/// One agent's accessibility relation in compressed sparse row form: the successors of world
+/// `w` are `targets[offsets[w]..offsets[w + 1]]`, sorted and without repetition.
+#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+pub struct Relation {
+    offsets: Vec<u32>,
+    targets: Vec<WorldId>,
+}
+
+impl Relation {
+    /// Builds the relation over `num_worlds` worlds from its edges (in any order, repetitions
+    /// allowed).
+    ///
+    /// # Panics
+    ///
+    /// Panics if an edge mentions a world `>= num_worlds`; [`ModelBuilder`] checks edges first.
+    #[must_use]
+    pub fn from_edges(num_worlds: usize, edges: impl IntoIterator<Item = (WorldId, WorldId)>) -> Self {
+        let mut edges: Vec<(WorldId, WorldId)> = edges.into_iter().collect();
+        edges.sort_unstable();
+        edges.dedup();
+        let mut offsets = vec![0u32; num_worlds + 1];
+        for &(from, to) in &edges {
+            assert!(from.index() < num_worlds && to.index() < num_worlds);
+            offsets[from.index() + 1] += 1;
+        }
+        for w in 0..num_worlds {
+            offsets[w + 1] += offsets[w];
+        }
+        let targets = edges.into_iter().map(|(_, to)| to).collect();
+        Self { offsets, targets }
+    }
+
+    /// Builds a relation from per-world successor lists that are already sorted and unique.
+    pub(crate) fn from_sorted_lists(lists: impl IntoIterator<Item = Vec<WorldId>>) -> Self {
+        let mut offsets = vec![0u32];
+        let mut targets = Vec::new();
+        for list in lists {
+            debug_assert!(list.windows(2).all(|p| p[0] < p[1]));
+            targets.extend(list);
+            offsets.push(u32::try_from(targets.len()).expect("relation exceeds u32 edges"));
+        }
+        Self { offsets, targets }
+    }
+
+    /// The number of worlds the relation is over.
+    #[must_use]
+    pub fn num_worlds(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// The worlds accessible from `w`, sorted.
+    #[inline]
+    #[must_use]
+    pub fn successors(&self, w: WorldId) -> &[WorldId] {
+        let start = self.offsets[w.index()] as usize;
+        let end = self.offsets[w.index() + 1] as usize;
+        &self.targets[start..end]
+    }
+
+    /// Whether `(from, to)` is an edge.
+    #[must_use]
+    pub fn has_edge(&self, from: WorldId, to: WorldId) -> bool {
+        self.successors(from).binary_search(&to).is_ok()
+    }
+
+    /// The number of edges.
+    #[must_use]
+    pub fn num_edges(&self) -> usize {
+        self.targets.len()
+    }
+
+    /// Every edge, in order.
+    pub fn edges(&self) -> impl Iterator<Item = (WorldId, WorldId)> + '_ {
+        (0..self.num_worlds()).flat_map(move |w| {
+            let from = WorldId::new(w);
+            self.successors(from).iter().map(move |&to| (from, to))
+        })
+    }
+}
+
+/// The valuations of all worlds, as one flat array of 64-bit words with a fixed stride per
+/// world, so a world's valuation is a slice that can be compared and hashed directly.
+#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+pub struct Valuations {
+    stride: usize,
+    words: Vec<u64>,
+}
+
+impl Valuations {
+    /// All-false valuations for `num_worlds` worlds over `num_atoms` atoms.
+    #[must_use]
+    pub fn new(num_worlds: usize, num_atoms: usize) -> Self {
+        let stride = num_atoms.div_ceil(64).max(1);
+        Self {
+            stride,
+            words: vec![0; stride * num_worlds],
+        }
+    }
+
+    /// Appends a world with the valuation `bits` (a slice of `stride` words).
+    pub(crate) fn push(&mut self, bits: &[u64]) {
+        debug_assert_eq!(bits.len(), self.stride);
+        self.words.extend_from_slice(bits);
+    }
+
+    /// An empty table with room for `capacity` worlds.
+    pub(crate) fn with_capacity(num_atoms: usize, capacity: usize) -> Self {
+        let stride = num_atoms.div_ceil(64).max(1);
+        Self {
+            stride,
+            words: Vec::with_capacity(stride * capacity),
+        }
+    }
+
+    /// The number of words per world.
+    #[must_use]
+    pub fn stride(&self) -> usize {
+        self.stride
+    }
+
+    /// The valuation of `w` as words (bit `p % 64` of word `p / 64` is atom `p`).
+    #[inline]
+    #[must_use]
+    pub fn world(&self, w: WorldId) -> &[u64] {
+        &self.words[w.index() * self.stride..(w.index() + 1) * self.stride]
+    }
+
+    /// Whether `atom` is true at `w`.
+    #[inline]
+    #[must_use]
+    pub fn holds(&self, w: WorldId, atom: AtomId) -> bool {
+        let word = self.words[w.index() * self.stride + atom.index() / 64];
+        word >> (atom.index() % 64) & 1 == 1
+    }
+
+    /// Sets the truth of `atom` at `w`.
+    pub fn set(&mut self, w: WorldId, atom: AtomId, value: bool) {
+        let word = &mut self.words[w.index() * self.stride + atom.index() / 64];
+        let mask = 1u64 << (atom.index() % 64);
+        if value {
+            *word |= mask;
+        } else {
+            *word &= !mask;
+        }
+    }
+}
+
+/// A Kripke model (W, R, V, W_d) over a shared [`Vocabulary`].
+///
+/// Build one with [`ModelBuilder`]; a built model is immutable, and every operation that
+/// changes it (product update, contraction, restriction) returns a new model.
+///
+/// # Example
+///
+/// ```
+/// use del_core::{KripkeModel, ModelBuilder, Vocabulary, Formula};
+/// use std::sync::Arc;
+///
+/// let mut vocab = Vocabulary::new();
+/// let a = vocab.add_agent("a").unwrap();
+/// let p = vocab.add_atom("p", &[]).unwrap();
+/// let mut b = ModelBuilder::new(Arc::new(vocab));
+/// let w0 = b.add_world([p]);
+/// let w1 = b.add_world([]);
+/// b.add_edges(a, [(w0, w0), (w0, w1), (w1, w1), (w1, w0)]);
+/// b.designate(w0);
+/// let model: KripkeModel = b.build().unwrap();
+/// assert!(model.satisfies(&Formula::atom(p)).unwrap());
+/// assert!(!model.satisfies(&Formula::knows(a, Formula::atom(p))).unwrap());
+/// ```
+#[derive(Clone, Debug)]
+pub struct KripkeModel {
+    pub(crate) vocab: Arc<Vocabulary>,
+    pub(crate) valuations: Valuations,
+    pub(crate) relations: Vec<Relation>,
+    pub(crate) designated: WorldSet,
+    pub(crate) world_names: Option<Vec<String>>,
+}
+
+impl KripkeModel {
+    /// Assembles a model from parts that are already consistent (used by the operations of
+    /// this crate, which preserve consistency by construction).
+    pub(crate) fn from_parts(
+        vocab: Arc<Vocabulary>,
+        valuations: Valuations,
+        relations: Vec<Relation>,
+        designated: WorldSet,
+        world_names: Option<Vec<String>>,
+    ) -> Self {
+        debug_assert_eq!(relations.len(), vocab.num_agents());
+        debug_assert!(relations.iter().all(|r| r.num_worlds() == designated.universe()));
+        Self {
+            vocab,
+            valuations,
+            relations,
+            designated,
+            world_names,
+        }
+    }
+
+    /// The vocabulary.
+    #[must_use]
+    pub fn vocab(&self) -> &Arc<Vocabulary> {
+        &self.vocab
+    }
+
+    /// |W|.
+    #[must_use]
+    pub fn num_worlds(&self) -> usize {
+        self.designated.universe()
+    }
+
+    /// Every world, in order.
+    pub fn worlds(&self) -> impl ExactSizeIterator<Item = WorldId> {
+        (0..self.num_worlds()).map(WorldId::new)
+    }
+
+    /// W_d.
+    #[must_use]
+    pub fn designated(&self) -> &WorldSet {
+        &self.designated
+    }
+
+    /// Whether `w` is designated.
+    #[must_use]
+    pub fn is_designated(&self, w: WorldId) -> bool {
+        self.designated.contains(w)
+    }
+
+    /// The relation of `agent`.
+    ///
+    /// # Panics
+    ///
+    /// Panics if `agent` is not in the vocabulary.
+    #[must_use]
+    pub fn relation(&self, agent: AgentId) -> &Relation {
+        &self.relations[agent.index()]
+    }
+
+    /// The worlds `agent` considers possible at `w`.
+    #[inline]
+    #[must_use]
+    pub fn successors(&self, agent: AgentId, w: WorldId) -> &[WorldId] {
+        self.relations[agent.index()].successors(w)
+    }
+
+    /// The valuations of every world.
+    #[must_use]
+    pub fn valuations(&self) -> &Valuations {
+        &self.valuations
+    }
+
+    /// Whether `atom` is true at `w`.
+    #[must_use]
+    pub fn holds_atom(&self, w: WorldId, atom: AtomId) -> bool {
+        self.valuations.holds(w, atom)
+    }
+
+    /// The atoms true at `w`, in order.
+    pub fn true_atoms(&self, w: WorldId) -> impl Iterator<Item = AtomId> + '_ {
+        self.vocab
+            .atoms()
+            .filter(move |&p| self.valuations.holds(w, p))
+    }
+
+    /// The name of `w`: its given name, or `w<index>`.
+    #[must_use]
+    pub fn world_name(&self, w: WorldId) -> Cow<'_, str> {
+        match &self.world_names {
+            Some(names) => Cow::Borrowed(&names[w.index()]),
+            None => Cow::Owned(w.to_string()),
+        }
+    }
+
+    /// The world called `name` (given names, or `w<index>` when the model has none).
+    #[must_use]
+    pub fn world_by_name(&self, name: &str) -> Option<WorldId> {
+        match &self.world_names {
+            Some(names) => names.iter().position(|n| n == name).map(WorldId::new),
+            None => name
+                .strip_prefix('w')
+                .and_then(|digits| digits.parse::<usize>().ok())
+                .filter(|&i| i < self.num_worlds())
+                .map(WorldId::new),
+        }
+    }
+
+    /// The same model with another designated set.
+    ///
+    /// # Errors
+    ///
+    /// [`ModelErrorKind::NoDesignatedWorld`] if `designated` is empty and
+    /// [`ModelErrorKind::DanglingWorld`] if its universe is not this model's.
+    pub fn with_designated(&self, designated: WorldSet) -> Result<Self, ModelError> {
+        if designated.universe() != self.num_worlds() {
+            return Err(ModelError::new(
+                ModelErrorKind::DanglingWorld,
+                format!("designated set over {} worlds", designated.universe()),
+            ));
+        }
+        if designated.is_empty() {
+            return Err(ModelError::new(ModelErrorKind::NoDesignatedWorld, "with_designated"));
+        }
+        let mut model = self.clone();
+        model.designated = designated;
+        Ok(model)
+    }
+
+    /// The worlds reachable from `from` in zero or more steps of any of `agents`.
+    ///
+    /// # Complexity
+    ///
+    /// O(|W| + Σ_a |R_a|) time, one bitset of |W| bits.
+    #[must_use]
+    pub fn reachable_from(&self, from: &WorldSet, agents: &[AgentId]) -> WorldSet {
+        let mut seen = from.clone();
+        let mut stack: Vec<WorldId> = from.iter().collect();
+        while let Some(w) = stack.pop() {
+            for &a in agents {
+                for &v in self.successors(a, w) {
+                    if seen.insert(v) {
+                        stack.push(v);
+                    }
+                }
+            }
+        }
+        seen
+    }
+
+    /// The worlds reachable from the designated worlds through any agent's relation.
+    #[must_use]
+    pub fn reachable(&self) -> WorldSet {
+        let agents: Vec<AgentId> = self.vocab.agents().collect();
+        self.reachable_from(&self.designated, &agents)
+    }
+
+    /// The submodel on `keep`, with worlds renumbered in increasing order. Returns the model
+    /// and, for each new world, the old world it came from. Designated worlds outside `keep`
+    /// are dropped; returns `None` if no designated world remains.
+    #[must_use]
+    pub fn restrict(&self, keep: &WorldSet) -> Option<(KripkeModel, Vec<WorldId>)> {
+        let (model, old_of_new) = self.restrict_allowing_empty(keep);
+        (!model.designated.is_empty()).then_some((model, old_of_new))
+    }
+
+    /// [`restrict`](Self::restrict) without the non-empty designated check, for evaluation of
+    /// announcements, where designation plays no part.
+    pub(crate) fn restrict_allowing_empty(&self, keep: &WorldSet) -> (KripkeModel, Vec<WorldId>) {
+        let old_of_new: Vec<WorldId> = keep.iter().collect();
+        let mut new_of_old = vec![u32::MAX; self.num_worlds()];
+        for (new, old) in old_of_new.iter().enumerate() {
+            new_of_old[old.index()] = new as u32;
+        }
+        let relations = self
+            .relations
+            .iter()
+            .map(|rel| {
+                Relation::from_sorted_lists(old_of_new.iter().map(|&old| {
+                    rel.successors(old)
+                        .iter()
+                        .filter_map(|v| {
+                            let new = new_of_old[v.index()];
+                            (new != u32::MAX).then(|| WorldId::new(new as usize))
+                        })
+                        .collect()
+                }))
+            })
+            .collect();
+        let mut valuations = Valuations::with_capacity(self.vocab.num_atoms(), old_of_new.len());
+        for &old in &old_of_new {
+            valuations.push(self.valuations.world(old));
+        }
+        let designated = WorldSet::from_ids(
+            old_of_new.len(),
+            old_of_new
+                .iter()
+                .enumerate()
+                .filter(|(_, old)| self.designated.contains(**old))
+                .map(|(new, _)| WorldId::new(new)),
+        );
+        let world_names = self
+            .world_names
+            .as_ref()
+            .map(|names| old_of_new.iter().map(|old| names[old.index()].clone()).collect());
+        (
+            KripkeModel::from_parts(self.vocab.clone(), valuations, relations, designated, world_names),
+            old_of_new,
+        )
+    }
+
+    /// The submodel generated by the designated worlds: every world reachable from them.
+    /// Truth at the designated worlds is unchanged (generated submodels preserve it).
+    #[must_use]
+    pub fn generated_submodel(&self) -> KripkeModel {
+        let keep = self.reachable();
+        if keep.len() == self.num_worlds() {
+            return self.clone();
+        }
+        self.restrict_allowing_empty(&keep).0
+    }
+
+    /// Whether two models share a vocabulary (the same `Arc`, or equal contents).
+    #[must_use]
+    pub fn same_vocab(&self, other: &Arc<Vocabulary>) -> bool {
+        Arc::ptr_eq(&self.vocab, other) || vocab_equal(&self.vocab, other)
+    }
+}
+
+/// Whether two vocabularies have the same agents and atoms in the same order.
+pub(crate) fn vocab_equal(a: &Vocabulary, b: &Vocabulary) -> bool {
+    a.num_agents() == b.num_agents()
+        && a.num_atoms() == b.num_atoms()
+        && a.agents().all(|x| a.agent_name(x) == b.agent_name(x))
+        && a.atoms().all(|p| a.atom_name(p) == b.atom_name(p))
+}
+
+/// Builds a [`KripkeModel`], checking every world, agent and atom it is given.
+///
+/// Problems are collected and the first is reported by [`build`](Self::build), so a builder
+/// call never panics on bad ids.
+#[derive(Debug)]
+pub struct ModelBuilder {
+    vocab: Arc<Vocabulary>,
+    valuations: Valuations,
+    num_worlds: usize,
+    edges: Vec<Vec<(WorldId, WorldId)>>,
+    designated: Vec<WorldId>,
+    names: Vec<Option<String>>,
+    name_index: FxHashMap<String, WorldId>,
+    problem: Option<ModelError>,
+}
+
+impl ModelBuilder {
+    /// A builder of a model over `vocab`.
+    #[must_use]
+    pub fn new(vocab: Arc<Vocabulary>) -> Self {
+        let n_agents = vocab.num_agents();
+        Self {
+            valuations: Valuations::with_capacity(vocab.num_atoms(), 0),
+            vocab,
+            num_worlds: 0,
+            edges: vec![Vec::new(); n_agents],
+            designated: Vec::new(),
+            names: Vec::new(),
+            name_index: FxHashMap::default(),
+            problem: None,
+        }
+    }
+
+    fn fail(&mut self, kind: ModelErrorKind, culprit: String) {
+        if self.problem.is_none() {
+            self.problem = Some(ModelError::new(kind, culprit));
+        }
+    }
+
+    /// Adds a world at which exactly `true_atoms` hold.
+    pub fn add_world(&mut self, true_atoms: impl IntoIterator<Item = AtomId>) -> WorldId {
+        let mut bits = vec![0u64; self.valuations.stride()];
+        for p in true_atoms {
+            if self.vocab.has_atom(p) {
+                bits[p.index() / 64] |= 1 << (p.index() % 64);
+            } else {
+                self.fail(ModelErrorKind::UnknownAtom, format!("{p} in world {}", self.num_worlds));
+            }
+        }
+        self.valuations.push(&bits);
+        self.names.push(None);
+        self.num_worlds += 1;
+        WorldId::new(self.num_worlds - 1)
+    }
+
+    /// Adds a named world.
+    pub fn add_named_world(
+        &mut self,
+        name: &str,
+        true_atoms: impl IntoIterator<Item = AtomId>,
+    ) -> WorldId {
+        let w = self.add_world(true_atoms);
+        if self.name_index.insert(name.to_owned(), w).is_some() {
+            self.fail(ModelErrorKind::DuplicateWorld, name.to_owned());
+        }
+        self.names[w.index()] = Some(name.to_owned());
+        w
+    }
+
+    /// The world called `name`, if it was added with [`add_named_world`](Self::add_named_world).
+    #[must_use]
+    pub fn world(&self, name: &str) -> Option<WorldId> {
+        self.name_index.get(name).copied()
+    }
+
+    /// The number of worlds added so far.
+    #[must_use]
+    pub fn num_worlds(&self) -> usize {
+        self.num_worlds
+    }
+
+    /// Adds the edge `(from, to)` to the relation of `agent`.
+    pub fn add_edge(&mut self, agent: AgentId, from: WorldId, to: WorldId) {
+        if !self.vocab.has_agent(agent) {
+            self.fail(ModelErrorKind::UnknownAgent, agent.to_string());
+            return;
+        }
+        self.edges[agent.index()].push((from, to));
+    }
+
+    /// Adds edges to the relation of `agent`.
+    pub fn add_edges(&mut self, agent: AgentId, edges: impl IntoIterator<Item = (WorldId, WorldId)>) {
+        for (from, to) in edges {
+            self.add_edge(agent, from, to);
+        }
+    }
+
+    /// Makes `worlds` one equivalence class of `agent`: every pair, both ways, with loops.
+    pub fn add_class(&mut self, agent: AgentId, worlds: &[WorldId]) {
+        for &from in worlds {
+            for &to in worlds {
+                self.add_edge(agent, from, to);
+            }
+        }
+    }
+
+    /// Relates every pair of worlds added so far, for `agent`.
+    pub fn add_total(&mut self, agent: AgentId) {
+        let all: Vec<WorldId> = (0..self.num_worlds).map(WorldId::new).collect();
+        self.add_class(agent, &all);
+    }
+
+    /// Adds an edge by names: the agent's name and the worlds' names.
+    ///
+    /// # Errors
+    ///
+    /// [`ModelErrorKind::UnknownAgent`] or [`ModelErrorKind::DanglingWorld`] naming the
+    /// culprit.
+    pub fn add_edge_by_name(&mut self, agent: &str, from: &str, to: &str) -> Result<(), ModelError> {
+        let a = self
+            .vocab
+            .agent(agent)
+            .ok_or_else(|| ModelError::new(ModelErrorKind::UnknownAgent, agent))?;
+        let lookup = |name: &str| {
+            self.world(name)
+                .ok_or_else(|| ModelError::new(ModelErrorKind::DanglingWorld, name))
+        };
+        let (f, t) = (lookup(from)?, lookup(to)?);
+        self.add_edge(a, f, t);
+        Ok(())
+    }
+
+    /// Designates `w`.
+    pub fn designate(&mut self, w: WorldId) {
+        self.designated.push(w);
+    }
+
+    /// Checks everything and builds the model.
+    ///
+    /// # Errors
+    ///
+    /// The first problem met: an unknown agent or atom, an edge or designation mentioning a
+    /// world never added ([`ModelErrorKind::DanglingWorld`]), a duplicate world name, no
+    /// world, or no designated world.
+    pub fn build(self) -> Result<KripkeModel, ModelError> {
+        if let Some(problem) = self.problem {
+            return Err(problem);
+        }
+        let n = self.num_worlds;
+        if n == 0 {
+            return Err(ModelError::new(ModelErrorKind::NoWorld, "ModelBuilder::build"));
+        }
+        let name_of = |w: WorldId| -> String {
+            self.names
+                .get(w.index())
+                .and_then(Clone::clone)
+                .unwrap_or_else(|| w.to_string())
+        };
+        for (agent, edges) in self.edges.iter().enumerate() {
+            if let Some(&(from, to)) = edges.iter().find(|(f, t)| f.index() >= n || t.index() >= n) {
+                let bad = if from.index() >= n { from } else { to };
+                return Err(ModelError::new(
+                    ModelErrorKind::DanglingWorld,
+                    format!(
+                        "{bad} in edge ({}, {}) of agent {} (the model has {n} worlds)",
+                        name_of(from),
+                        name_of(to),
+                        self.vocab.agent_name(AgentId::new(agent))
+                    ),
+                ));
+            }
+        }
+        if let Some(bad) = self.designated.iter().find(|w| w.index() >= n) {
+            return Err(ModelError::new(
+                ModelErrorKind::DanglingWorld,
+                format!("designated {bad} (the model has {n} worlds)"),
+            ));
+        }
+        if self.designated.is_empty() {
+            return Err(ModelError::new(ModelErrorKind::NoDesignatedWorld, "ModelBuilder::build"));
+        }
+        let relations = self
+            .edges
+            .into_iter()
+            .map(|edges| Relation::from_edges(n, edges))
+            .collect();
+        let designated = WorldSet::from_ids(n, self.designated.iter().copied());
+        let world_names = self.names.iter().any(Option::is_some).then(|| {
+            self.names
+                .iter()
+                .enumerate()
+                .map(|(i, name)| name.clone().unwrap_or_else(|| format!("w{i}")))
+                .collect()
+        });
+        Ok(KripkeModel::from_parts(
+            self.vocab,
+            self.valuations,
+            relations,
+            designated,
+            world_names,
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vocab() -> Arc<Vocabulary> {
+        let mut v = Vocabulary::new();
+        v.add_agent("a").unwrap();
+        v.add_agent("b").unwrap();
+        v.add_atom("p", &[]).unwrap();
+        Arc::new(v)
+    }
+
+    #[test]
+    fn builder_rejects_dangling_worlds_and_empty_designation() {
+        let a = AgentId::new(0);
+        let mut b = ModelBuilder::new(vocab());
+        let w = b.add_world([]);
+        b.add_edge(a, w, WorldId::new(5));
+        b.designate(w);
+        let err = b.build().unwrap_err();
+        assert_eq!(err.kind(), &ModelErrorKind::DanglingWorld);
+        assert!(err.to_string().contains("w5"), "{err}");
+
+        let mut b = ModelBuilder::new(vocab());
+        b.add_world([]);
+        assert_eq!(b.build().unwrap_err().kind(), &ModelErrorKind::NoDesignatedWorld);
+
+        let mut b = ModelBuilder::new(vocab());
+        let w = b.add_world([]);
+        b.add_edge(AgentId::new(9), w, w);
+        b.designate(w);
+        assert_eq!(b.build().unwrap_err().kind(), &ModelErrorKind::UnknownAgent);
+
+        let mut b = ModelBuilder::new(vocab());
+        b.add_named_world("x", []);
+        assert_eq!(
+            b.add_edge_by_name("c", "x", "x").unwrap_err().kind(),
+            &ModelErrorKind::UnknownAgent
+        );
+        assert_eq!(
+            b.add_edge_by_name("a", "x", "y").unwrap_err().culprit(),
+            "y"
+        );
+    }
+
+    #[test]
+    fn relations_are_sorted_and_deduplicated() {
+        let r = Relation::from_edges(
+            3,
+            [
+                (WorldId::new(2), WorldId::new(0)),
+                (WorldId::new(0), WorldId::new(2)),
+                (WorldId::new(0), WorldId::new(1)),
+                (WorldId::new(0), WorldId::new(2)),
+            ],
+        );
+        assert_eq!(r.successors(WorldId::new(0)), &[WorldId::new(1), WorldId::new(2)]);
+        assert!(r.successors(WorldId::new(1)).is_empty());
+        assert_eq!(r.num_edges(), 3);
+        assert!(r.has_edge(WorldId::new(2), WorldId::new(0)));
+    }
+
+    #[test]
+    fn generated_submodel_drops_unreachable_worlds() {
+        let (a, p) = (AgentId::new(0), AtomId::new(0));
+        let mut b = ModelBuilder::new(vocab());
+        let w0 = b.add_world([p]);
+        let w1 = b.add_world([]);
+        let _w2 = b.add_world([p]);
+        b.add_edge(a, w0, w1);
+        b.designate(w0);
+        let m = b.build().unwrap().generated_submodel();
+        assert_eq!(m.num_worlds(), 2);
+        assert!(m.holds_atom(WorldId::new(0), p));
+        assert_eq!(m.successors(a, WorldId::new(0)), &[WorldId::new(1)]);
+    }
+}

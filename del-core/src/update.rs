@@ -1,0 +1,381 @@
+//! Product update M ⊗ E, applicability, and the split of an update into the outcomes a
+//! branching planner (and an executor that observes which event happened) distinguishes.
+//!
+//! The updated model is generated from its designated worlds as it is built, the way
+//! planners use it: worlds no designated world reaches are never created.
+
+use crate::error::{EventError, EventErrorKind};
+use crate::event::{EventModel, Observability};
+use crate::ids::{AgentId, EventId, FrameId, WorldId};
+use crate::model::{KripkeModel, Relation, Valuations};
+use crate::sets::WorldSet;
+
+/// How conditional observability (EPDDL's `if … else` observability conditions) picks an
+/// agent's frame.
+#[derive(Copy, Clone, PartialEq, Eq, Debug, Default)]
+#[non_exhaustive]
+pub enum ObservabilitySemantics {
+    /// The frame whose condition holds at every designated world of the state, for all worlds
+    /// alike: plank's semantics, and so the semantics of the EPDDL competition tools. When no
+    /// condition holds at every designated world, the agent falls back to
+    /// [`PerWorld`](Self::PerWorld).
+    #[default]
+    AtDesignated,
+    /// At each world w, the frame whose condition holds at w: the agent's way of observing
+    /// depends on how things really are at w.
+    PerWorld,
+}
+
+/// Options of [`KripkeModel::update`], by value (`UpdateConfig::new().with_…`).
+#[derive(Copy, Clone, PartialEq, Eq, Debug, Default)]
+pub struct UpdateConfig {
+    observability: ObservabilitySemantics,
+}
+
+impl UpdateConfig {
+    /// The defaults: [`ObservabilitySemantics::AtDesignated`].
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Sets how conditional observability is resolved.
+    #[must_use]
+    pub fn with_observability(mut self, semantics: ObservabilitySemantics) -> Self {
+        self.observability = semantics;
+        self
+    }
+
+    /// How conditional observability is resolved.
+    #[must_use]
+    pub fn observability(&self) -> ObservabilitySemantics {
+        self.observability
+    }
+}
+
+/// Whether an action can be applied, and where it cannot.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Applicability {
+    /// Designated worlds at which no designated event's precondition holds.
+    pub failing: WorldSet,
+}
+
+impl Applicability {
+    /// Whether every designated world admits some designated event.
+    #[must_use]
+    pub fn is_applicable(&self) -> bool {
+        self.failing.is_empty()
+    }
+}
+
+/// The result of a product update: the model, and for each of its worlds the pair (world of
+/// the old model, event) it stands for.
+#[derive(Clone, Debug)]
+pub struct Update {
+    /// M ⊗ E, generated from its designated worlds.
+    pub model: KripkeModel,
+    /// `origin[w]` is the pair (old world, event) that world `w` of `model` stands for.
+    pub origin: Vec<(WorldId, EventId)>,
+}
+
+/// One outcome of an update: what an observer of the executed event learns it was.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The designated event that happened.
+    pub event: EventId,
+    /// The updated model restricted to the designated worlds of that event, generated from
+    /// them.
+    pub model: KripkeModel,
+}
+
+impl Update {
+    /// Splits the update by designated event: one outcome per designated event that occurs at
+    /// some designated world, in event order. An action with one designated event has one
+    /// outcome, the whole update.
+    #[must_use]
+    pub fn outcomes(&self) -> Vec<Outcome> {
+        let mut by_event: Vec<(EventId, WorldSet)> = Vec::new();
+        for w in self.model.designated.iter() {
+            let e = self.origin[w.index()].1;
+            match by_event.iter_mut().find(|(event, _)| *event == e) {
+                Some((_, set)) => {
+                    set.insert(w);
+                }
+                None => {
+                    let mut set = WorldSet::empty(self.model.num_worlds());
+                    set.insert(w);
+                    by_event.push((e, set));
+                }
+            }
+        }
+        by_event.sort_by_key(|(e, _)| *e);
+        if by_event.len() == 1 {
+            return vec![Outcome {
+                event: by_event[0].0,
+                model: self.model.clone(),
+            }];
+        }
+        by_event
+            .into_iter()
+            .map(|(event, designated)| {
+                let mut model = self.model.clone();
+                model.designated = designated;
+                Outcome {
+                    event,
+                    model: model.generated_submodel(),
+                }
+            })
+            .collect()
+    }
+}
+
+impl KripkeModel {
+    /// Which designated worlds admit no designated event of `action`.
+    ///
+    /// # Errors
+    ///
+    /// [`EventErrorKind::VocabularyMismatch`] if the action has another vocabulary.
+    pub fn applicability(&self, action: &EventModel) -> Result<Applicability, EventError> {
+        self.check_action(action)?;
+        let mut failing = self.designated.clone();
+        for e in action.designated().iter() {
+            let pre = self.eval(action.event(e).precondition());
+            failing.difference_with(&pre);
+        }
+        Ok(Applicability { failing })
+    }
+
+    /// Whether `action` is applicable: every designated world admits a designated event.
+    ///
+    /// # Errors
+    ///
+    /// As [`applicability`](Self::applicability).
+    pub fn is_applicable(&self, action: &EventModel) -> Result<bool, EventError> {
+        Ok(self.applicability(action)?.is_applicable())
+    }
+
+    /// The product update M ⊗ E with the default [`UpdateConfig`], or `None` when the action
+    /// is not applicable.
+    ///
+    /// # Errors
+    ///
+    /// As [`update_with`](Self::update_with).
+    pub fn update(&self, action: &EventModel) -> Result<Option<Update>, EventError> {
+        self.update_with(action, UpdateConfig::new())
+    }
+
+    /// The product update M ⊗ E, generated from its designated worlds, or `None` when the
+    /// action is not applicable (some designated world admits no designated event).
+    ///
+    /// Worlds are the pairs (w, e) with M, w ⊨ pre(e); (w, e) R_a (v, f) iff w R_a v and
+    /// (e, f) is an edge of the frame through which `a` observes at w; the valuation of
+    /// (w, e) sets each atom p with a postcondition p := φ of e to the truth of φ at w, and
+    /// keeps the others; the designated worlds are the pairs of a designated world and a
+    /// designated event.
+    ///
+    /// # Complexity
+    ///
+    /// One evaluation of each precondition, postcondition and observability condition over
+    /// M, then O(Σ_a Σ_{(w,e)} |R_a(w)| · |Q(e)|) for the edges of the reachable pairs.
+    ///
+    /// # Errors
+    ///
+    /// [`EventErrorKind::VocabularyMismatch`] if the action has another vocabulary.
+    pub fn update_with(
+        &self,
+        action: &EventModel,
+        config: UpdateConfig,
+    ) -> Result<Option<Update>, EventError> {
+        self.check_action(action)?;
+        let pre: Vec<WorldSet> = action
+            .event_ids()
+            .map(|e| self.eval(action.event(e).precondition()))
+            .collect();
+        let mut seeds = Vec::new();
+        for w in self.designated.iter() {
+            let before = seeds.len();
+            for e in action.designated().iter() {
+                if pre[e.index()].contains(w) {
+                    seeds.push((w, e));
+                }
+            }
+            if seeds.len() == before {
+                return Ok(None);
+            }
+        }
+        let frames = resolve_frames(self, action, config.observability);
+        let mut update = build_product(self, action, &pre, &frames, &seeds);
+        let designated = WorldSet::from_ids(
+            update.model.num_worlds(),
+            (0..seeds.len()).map(WorldId::new),
+        );
+        update.model.designated = designated;
+        Ok(Some(update))
+    }
+
+    fn check_action(&self, action: &EventModel) -> Result<(), EventError> {
+        if self.same_vocab(action.vocab()) {
+            Ok(())
+        } else {
+            Err(EventError::new(
+                EventErrorKind::VocabularyMismatch,
+                action.name().to_owned(),
+            ))
+        }
+    }
+}
+
+/// The full product M ⊗ E over every pair (w, e) with M, w ⊨ pre(e), as [E, e]φ needs it.
+/// Conditional observability is resolved per world; its designated set is empty.
+pub(crate) fn full_product(model: &KripkeModel, action: &EventModel) -> Update {
+    let pre: Vec<WorldSet> = action
+        .event_ids()
+        .map(|e| model.eval(action.event(e).precondition()))
+        .collect();
+    let seeds: Vec<(WorldId, EventId)> = model
+        .worlds()
+        .flat_map(|w| {
+            let pre = &pre;
+            action
+                .event_ids()
+                .filter(move |e| pre[e.index()].contains(w))
+                .map(move |e| (w, e))
+        })
+        .collect();
+    let frames = resolve_frames(model, action, ObservabilitySemantics::PerWorld);
+    build_product(model, action, &pre, &frames, &seeds)
+}
+
+/// The frame through which an agent observes, for all worlds alike or world by world.
+enum AgentFrames {
+    Everywhere(FrameId),
+    /// `None` where no condition of the agent holds: the agent then observes nothing, and
+    /// its relation out of that world's pairs is empty.
+    PerWorld(Vec<Option<FrameId>>),
+}
+
+impl AgentFrames {
+    fn at(&self, w: WorldId) -> Option<FrameId> {
+        match self {
+            AgentFrames::Everywhere(q) => Some(*q),
+            AgentFrames::PerWorld(list) => list[w.index()],
+        }
+    }
+}
+
+fn resolve_frames(
+    model: &KripkeModel,
+    action: &EventModel,
+    semantics: ObservabilitySemantics,
+) -> Vec<AgentFrames> {
+    model
+        .vocab
+        .agents()
+        .map(|a: AgentId| match action.observability(a) {
+            Observability::Fixed(q) => AgentFrames::Everywhere(*q),
+            Observability::Conditional(conditions) => {
+                let extensions: Vec<(WorldSet, FrameId)> = conditions
+                    .iter()
+                    .map(|(cond, q)| (model.eval(cond), *q))
+                    .collect();
+                let at_designated = extensions
+                    .iter()
+                    .find(|(ext, _)| model.designated.is_subset(ext))
+                    .map(|(_, q)| *q);
+                match (semantics, at_designated) {
+                    (ObservabilitySemantics::AtDesignated, Some(q)) => AgentFrames::Everywhere(q),
+                    _ => AgentFrames::PerWorld(
+                        model
+                            .worlds()
+                            .map(|w| {
+                                extensions
+                                    .iter()
+                                    .find(|(ext, _)| ext.contains(w))
+                                    .map(|(_, q)| *q)
+                            })
+                            .collect(),
+                    ),
+                }
+            }
+        })
+        .collect()
+}
+
+/// Builds the pairs reachable from `seeds` (which get the first ids, in order), their edges
+/// and valuations.
+fn build_product(
+    model: &KripkeModel,
+    action: &EventModel,
+    pre: &[WorldSet],
+    frames: &[AgentFrames],
+    seeds: &[(WorldId, EventId)],
+) -> Update {
+    let num_events = action.num_events();
+    let mut id_of = vec![u32::MAX; model.num_worlds() * num_events];
+    let mut origin: Vec<(WorldId, EventId)> = Vec::with_capacity(seeds.len());
+    for &(w, e) in seeds {
+        let slot = &mut id_of[w.index() * num_events + e.index()];
+        if *slot == u32::MAX {
+            *slot = origin.len() as u32;
+            origin.push((w, e));
+        }
+    }
+    let num_agents = model.vocab.num_agents();
+    let mut successors: Vec<Vec<Vec<WorldId>>> = vec![Vec::new(); num_agents];
+    let mut next = 0;
+    while next < origin.len() {
+        let (w, e) = origin[next];
+        for (a, agent_frames) in frames.iter().enumerate() {
+            let mut list = Vec::new();
+            if let Some(q) = agent_frames.at(w) {
+                let frame = &action.frames()[q.index()];
+                for &v in model.successors(AgentId::new(a), w) {
+                    for &f in frame.successors(e) {
+                        if !pre[f.index()].contains(v) {
+                            continue;
+                        }
+                        let slot = &mut id_of[v.index() * num_events + f.index()];
+                        if *slot == u32::MAX {
+                            *slot = origin.len() as u32;
+                            origin.push((v, f));
+                        }
+                        list.push(WorldId::new(*slot as usize));
+                    }
+                }
+            }
+            list.sort_unstable();
+            list.dedup();
+            successors[a].push(list);
+        }
+        next += 1;
+    }
+    let relations = successors
+        .into_iter()
+        .map(Relation::from_sorted_lists)
+        .collect();
+
+    // Postconditions are evaluated once over the old model, then read per pair.
+    let posts: Vec<Vec<(crate::ids::AtomId, WorldSet)>> = action
+        .event_ids()
+        .map(|e| {
+            action
+                .event(e)
+                .postconditions()
+                .iter()
+                .map(|(p, phi)| (*p, model.eval(phi)))
+                .collect()
+        })
+        .collect();
+    let mut valuations = Valuations::with_capacity(model.vocab.num_atoms(), origin.len());
+    for (new, &(w, e)) in origin.iter().enumerate() {
+        valuations.push(model.valuations.world(w));
+        for (p, ext) in &posts[e.index()] {
+            valuations.set(WorldId::new(new), *p, ext.contains(w));
+        }
+    }
+    let designated = WorldSet::empty(origin.len());
+    Update {
+        model: KripkeModel::from_parts(model.vocab.clone(), valuations, relations, designated, None),
+        origin,
+    }
+}
