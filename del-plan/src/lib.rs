@@ -1,6 +1,9 @@
 //! EPDDL front end and epistemic planners over `del-core` models.
 //!
-//! This crate will hold the EPDDL lexer, parser, type checker and grounder, the built-in
-//! action-type libraries, the ground JSON format, and the search strategies (breadth-first,
-//! A*, AO*) with their validator. Nothing is implemented yet; see the issues.
+//! [`epddl`] holds the EPDDL lexer, error-tolerant parser, AST, diagnostics and type checker;
+//! [`library`] the built-in action-type libraries `basic` and `intermediate`. The grounder, the
+//! ground JSON format and the search strategies (breadth-first, A*, AO*) come later.
 #![deny(missing_docs)]
+
+pub mod epddl;
+pub mod library;
