@@ -101,25 +101,25 @@ impl Formula {
         Formula::Not(Box::new(inner))
     }
 
-    /// The conjunction of `parts`; one part is returned as it is.
+    /// The conjunction of `parts`: ⊤ when there is none, the part itself when there is one.
     #[must_use]
     pub fn and(parts: impl IntoIterator<Item = Formula>) -> Self {
         let mut parts: Vec<Formula> = parts.into_iter().collect();
-        if parts.len() == 1 {
-            parts.pop().unwrap_or(Formula::True)
-        } else {
-            Formula::And(parts)
+        match parts.len() {
+            0 => Formula::True,
+            1 => parts.pop().unwrap_or(Formula::True),
+            _ => Formula::And(parts),
         }
     }
 
-    /// The disjunction of `parts`; one part is returned as it is.
+    /// The disjunction of `parts`: ⊥ when there is none, the part itself when there is one.
     #[must_use]
     pub fn or(parts: impl IntoIterator<Item = Formula>) -> Self {
         let mut parts: Vec<Formula> = parts.into_iter().collect();
-        if parts.len() == 1 {
-            parts.pop().unwrap_or(Formula::False)
-        } else {
-            Formula::Or(parts)
+        match parts.len() {
+            0 => Formula::False,
+            1 => parts.pop().unwrap_or(Formula::False),
+            _ => Formula::Or(parts),
         }
     }
 
@@ -290,7 +290,8 @@ mod tests {
     fn smart_constructors_flatten_singletons() {
         let p = Formula::atom(AtomId::new(0));
         assert_eq!(Formula::and([p.clone()]), p);
-        assert_eq!(Formula::and([]), Formula::And(vec![]));
+        assert_eq!(Formula::and([]), Formula::True);
+        assert_eq!(Formula::or([]), Formula::False);
         assert_eq!(Formula::or([p.clone()]), p);
     }
 

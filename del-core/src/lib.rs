@@ -41,27 +41,34 @@
 #![deny(missing_docs)]
 
 pub mod action_type;
+pub mod parse;
+pub mod bisim;
 mod check;
 pub mod error;
 mod event;
+pub mod frames;
 mod formula;
 mod ids;
 mod model;
 mod sets;
+pub mod table;
 mod update;
 mod vocab;
 mod wellformed;
 
+pub use bisim::{maximal_bisimulation, CanonicalState, Partition};
 pub use action_type::{ActionKind, ActionType, Observer, ObserverRule, Visibility};
 pub use error::{
     CheckError, CheckErrorKind, EventError, EventErrorKind, ModelError, ModelErrorKind, ParseError,
     ParseErrorKind, VocabError, VocabErrorKind,
 };
 pub use event::{Event, EventModel, EventModelBuilder, Frame, Observability};
+pub use frames::{EmptyRelation, FrameProperties, VacuousKnowledge};
 pub use formula::{Formula, Group};
 pub use ids::{AgentId, AtomId, EventId, FrameId, WorldId};
 pub use model::{KripkeModel, ModelBuilder, Relation, Valuations};
 pub use sets::{DenseId, EventSet, IdSet, WorldSet};
+pub use table::{AtomFamily, KnowledgeRow, KnowledgeTable, Viewpoint};
 pub use update::{Applicability, ObservabilitySemantics, Outcome, Update, UpdateConfig};
 pub use vocab::{AtomName, Vocabulary};
 pub use wellformed::{check_formula, MAX_FORMULA_DEPTH};

@@ -1,0 +1,346 @@
+//! Frame properties of each agent's relation (serial, reflexive, transitive, euclidean; S5 and
+//! KD45), and the **vacuity audit**: where knowledge holds only because an agent considers no
+//! world possible.
+//!
+//! By the definition of K_a, an agent whose relation is empty at w knows everything at w,
+//! ⊥ included (the report's Proposition 1). Product update does not preserve seriality, so
+//! such worlds can be reached; a planner that reads K_a φ there exploits a defect of the
+//! model, not knowledge. [`KripkeModel::vacuity_audit`] finds every such world reachable from
+//! the designated ones, and [`KripkeModel::vacuous_knowledge`] names the knowledge
+//! subformulas of a formula that hold only vacuously.
+
+use crate::error::CheckError;
+use crate::formula::Formula;
+use crate::ids::{AgentId, WorldId};
+use crate::model::KripkeModel;
+use crate::sets::WorldSet;
+use crate::wellformed::check_formula;
+
+/// The frame properties of one agent's relation.
+#[derive(Copy, Clone, PartialEq, Eq, Debug)]
+pub struct FrameProperties {
+    /// Every world has a successor.
+    pub serial: bool,
+    /// Every world is its own successor.
+    pub reflexive: bool,
+    /// w R v and v R u imply w R u.
+    pub transitive: bool,
+    /// w R v and w R u imply v R u.
+    pub euclidean: bool,
+    /// v R w whenever w R v.
+    pub symmetric: bool,
+}
+
+impl FrameProperties {
+    /// An equivalence relation: the relation of knowledge (S5).
+    #[must_use]
+    pub fn is_s5(&self) -> bool {
+        self.reflexive && self.transitive && self.symmetric
+    }
+
+    /// Serial, transitive and euclidean: the relation of consistent belief (KD45).
+    #[must_use]
+    pub fn is_kd45(&self) -> bool {
+        self.serial && self.transitive && self.euclidean
+    }
+}
+
+/// An agent that considers no world possible at a world reachable from the designated
+/// worlds.
+#[derive(Copy, Clone, PartialEq, Eq, Debug)]
+pub struct EmptyRelation {
+    /// The agent.
+    pub agent: AgentId,
+    /// The world.
+    pub world: WorldId,
+    /// Whether the world is designated.
+    pub designated: bool,
+}
+
+/// A knowledge subformula that holds only vacuously at some worlds that matter for the truth
+/// of the audited formula.
+#[derive(Clone, PartialEq, Debug)]
+pub struct VacuousKnowledge {
+    /// The subformula (K_a ψ, Kw_a ψ, E_G ψ, D_G ψ or C_G ψ).
+    pub subformula: Formula,
+    /// The agents whose empty relation makes it hold.
+    pub agents: Vec<AgentId>,
+    /// The worlds where it holds only vacuously.
+    pub worlds: Vec<WorldId>,
+    /// Whether one of those worlds is designated.
+    pub at_designated: bool,
+}
+
+impl KripkeModel {
+    /// The frame properties of `agent`'s relation over the worlds in `worlds` (edges leaving
+    /// the set are taken into account; pass [`KripkeModel::reachable`] for the part that
+    /// matters, or the full set).
+    ///
+    /// # Complexity
+    ///
+    /// O(Σ_{w} Σ_{v ∈ R(w)} (|R(v)| + |R(w)|) · log) over `worlds`.
+    #[must_use]
+    pub fn frame_properties_on(&self, agent: AgentId, worlds: &WorldSet) -> FrameProperties {
+        let rel = self.relation(agent);
+        let mut props = FrameProperties {
+            serial: true,
+            reflexive: true,
+            transitive: true,
+            euclidean: true,
+            symmetric: true,
+        };
+        for w in worlds.iter() {
+            let succ = rel.successors(w);
+            props.serial &= !succ.is_empty();
+            props.reflexive &= succ.binary_search(&w).is_ok();
+            for &v in succ {
+                props.symmetric &= rel.has_edge(v, w);
+                props.transitive &= rel.successors(v).iter().all(|u| succ.binary_search(u).is_ok());
+                props.euclidean &= succ.iter().all(|&u| rel.has_edge(v, u));
+            }
+        }
+        props
+    }
+
+    /// The frame properties of `agent`'s relation over the whole model.
+    #[must_use]
+    pub fn frame_properties(&self, agent: AgentId) -> FrameProperties {
+        self.frame_properties_on(agent, &WorldSet::full(self.num_worlds()))
+    }
+
+    /// Whether every agent's relation is serial over the worlds reachable from the designated
+    /// ones.
+    #[must_use]
+    pub fn is_serial(&self) -> bool {
+        let reachable = self.reachable();
+        self.vocab
+            .agents()
+            .all(|a| self.frame_properties_on(a, &reachable).serial)
+    }
+
+    /// Whether every agent's relation is an equivalence over the whole model.
+    #[must_use]
+    pub fn is_s5(&self) -> bool {
+        self.vocab.agents().all(|a| self.frame_properties(a).is_s5())
+    }
+
+    /// Whether every agent's relation is serial, transitive and euclidean over the whole model.
+    #[must_use]
+    pub fn is_kd45(&self) -> bool {
+        self.vocab.agents().all(|a| self.frame_properties(a).is_kd45())
+    }
+
+    /// Every (agent, world) pair, among the worlds reachable from the designated worlds, at
+    /// which the agent's relation is empty. An empty audit means no knowledge in this state
+    /// can hold vacuously.
+    ///
+    /// # Complexity
+    ///
+    /// O(|W| + Σ_a |R_a|).
+    #[must_use]
+    pub fn vacuity_audit(&self) -> Vec<EmptyRelation> {
+        let reachable = self.reachable();
+        let mut out = Vec::new();
+        for w in reachable.iter() {
+            for a in self.vocab.agents() {
+                if self.successors(a, w).is_empty() {
+                    out.push(EmptyRelation {
+                        agent: a,
+                        world: w,
+                        designated: self.designated.contains(w),
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// The knowledge subformulas of `formula` that hold only vacuously at worlds that matter
+    /// for its truth at this model.
+    ///
+    /// The worlds that matter start as the designated worlds and follow the modalities down:
+    /// under K_a ψ they are the a-successors of the worlds that matter for K_a ψ, under D_G
+    /// the joint successors, under E_G and C_G the successors of the members (for C_G, every
+    /// world reachable in one or more steps). At each, a K_a ψ or Kw_a ψ that holds while
+    /// R_a is empty there is vacuous; so is E_G ψ or C_G ψ for each member with an empty
+    /// relation at a world it quantifies over, and D_G ψ when the members' joint successors
+    /// are empty. Dynamic modalities are audited in the model they describe by the planner's
+    /// validator, step by step; their bodies are not followed here.
+    ///
+    /// # Errors
+    ///
+    /// As [`KripkeModel::extension`].
+    pub fn vacuous_knowledge(&self, formula: &Formula) -> Result<Vec<VacuousKnowledge>, CheckError> {
+        check_formula(&self.vocab, formula)?;
+        let mut found = Vec::new();
+        self.audit(formula, &self.designated, &mut found);
+        Ok(found)
+    }
+
+    fn audit(&self, formula: &Formula, matter: &WorldSet, found: &mut Vec<VacuousKnowledge>) {
+        if matter.is_empty() {
+            return;
+        }
+        let all_agents = self.vocab.num_agents();
+        let (inner, below): (Option<&Formula>, WorldSet) = match formula {
+            Formula::Knows(a, inner) | Formula::KnowsWhether(a, inner) => {
+                let holds = self.eval(formula);
+                let vacuous: Vec<WorldId> = matter
+                    .iter()
+                    .filter(|&w| holds.contains(w) && self.successors(*a, w).is_empty())
+                    .collect();
+                self.report(formula, vec![*a], vacuous, found);
+                (Some(inner), self.image(matter, &[*a]))
+            }
+            Formula::Distributed(g, inner) => {
+                let members = g.members(all_agents);
+                let holds = self.eval(formula);
+                let vacuous: Vec<WorldId> = matter
+                    .iter()
+                    .filter(|&w| holds.contains(w) && self.joint_successors(&members, w).is_empty())
+                    .collect();
+                self.report(formula, members.to_vec(), vacuous, found);
+                let mut below = WorldSet::empty(self.num_worlds());
+                for w in matter.iter() {
+                    for v in self.joint_successors(&members, w) {
+                        below.insert(v);
+                    }
+                }
+                (Some(inner), below)
+            }
+            Formula::Everybody(g, inner) | Formula::Common(g, inner) => {
+                let members = g.members(all_agents);
+                let holds = self.eval(formula);
+                let quantified = if matches!(formula, Formula::Common(..)) {
+                    // C_G quantifies over every world reachable in zero or more steps.
+                    self.reachable_from(matter, &members)
+                } else {
+                    matter.clone()
+                };
+                let mut agents = Vec::new();
+                let mut worlds = Vec::new();
+                for w in matter.iter().filter(|&w| holds.contains(w)) {
+                    let mut starts = WorldSet::empty(self.num_worlds());
+                    starts.insert(w);
+                    let scope = if matches!(formula, Formula::Common(..)) {
+                        self.reachable_from(&starts, &members)
+                    } else {
+                        starts
+                    };
+                    let empty: Vec<AgentId> = members
+                        .iter()
+                        .copied()
+                        .filter(|&a| scope.iter().any(|u| self.successors(a, u).is_empty()))
+                        .collect();
+                    if !empty.is_empty() {
+                        worlds.push(w);
+                        agents.extend(empty);
+                    }
+                }
+                agents.sort_unstable();
+                agents.dedup();
+                self.report(formula, agents, worlds, found);
+                (Some(inner), self.image(&quantified, &members))
+            }
+            Formula::After { .. } | Formula::Announce(..) => (None, WorldSet::empty(0)),
+            _ => {
+                for child in formula.children() {
+                    self.audit(child, matter, found);
+                }
+                (None, WorldSet::empty(0))
+            }
+        };
+        if let Some(inner) = inner {
+            self.audit(inner, &below, found);
+        }
+    }
+
+    fn report(
+        &self,
+        formula: &Formula,
+        agents: Vec<AgentId>,
+        worlds: Vec<WorldId>,
+        found: &mut Vec<VacuousKnowledge>,
+    ) {
+        if worlds.is_empty() {
+            return;
+        }
+        found.push(VacuousKnowledge {
+            subformula: formula.clone(),
+            at_designated: worlds.iter().any(|&w| self.designated.contains(w)),
+            agents,
+            worlds,
+        });
+    }
+
+    /// The worlds one step of some agent in `agents` away from `from`.
+    fn image(&self, from: &WorldSet, agents: &[AgentId]) -> WorldSet {
+        let mut out = WorldSet::empty(self.num_worlds());
+        for w in from.iter() {
+            for &a in agents {
+                for &v in self.successors(a, w) {
+                    out.insert(v);
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ModelBuilder, Vocabulary};
+    use std::sync::Arc;
+
+    #[test]
+    fn empty_relation_is_found_and_blamed() {
+        let mut v = Vocabulary::new();
+        let a = v.add_agent("a").unwrap();
+        let b = v.add_agent("b").unwrap();
+        let p = v.add_atom("p", &[]).unwrap();
+        let mut m = ModelBuilder::new(Arc::new(v));
+        let w0 = m.add_world([]);
+        let w1 = m.add_world([p]);
+        m.add_class(a, &[w0, w1]);
+        // b considers nothing possible at w0.
+        m.add_edge(b, w1, w1);
+        m.designate(w0);
+        let m = m.build().unwrap();
+        assert!(!m.is_serial());
+        assert!(!m.is_s5());
+        assert_eq!(
+            m.vacuity_audit(),
+            vec![EmptyRelation { agent: b, world: w0, designated: true }]
+        );
+        let kb_false = Formula::knows(b, Formula::False);
+        assert!(m.satisfies(&kb_false).unwrap());
+        let found = m.vacuous_knowledge(&Formula::and([kb_false.clone(), Formula::True])).unwrap();
+        assert_eq!(found.len(), 1);
+        assert_eq!(found[0].subformula, kb_false);
+        assert_eq!(found[0].agents, vec![b]);
+        assert!(found[0].at_designated);
+        // K_a K_b p: at w0 a considers w0 (b empty: vacuous) and w1 (b sees w1).
+        let nested = Formula::knows(a, Formula::knows(b, Formula::atom(p)));
+        let found = m.vacuous_knowledge(&nested).unwrap();
+        assert_eq!(found.len(), 1);
+        assert_eq!(found[0].worlds, vec![w0]);
+        // Nothing vacuous about K_a ¬p failing.
+        assert!(m.vacuous_knowledge(&Formula::knows(a, Formula::atom(p))).unwrap().is_empty());
+    }
+
+    #[test]
+    fn s5_and_kd45() {
+        let mut v = Vocabulary::new();
+        let a = v.add_agent("a").unwrap();
+        let mut m = ModelBuilder::new(Arc::new(v));
+        let w0 = m.add_world([]);
+        let w1 = m.add_world([]);
+        m.add_edges(a, [(w0, w1), (w1, w1)]);
+        m.designate(w0);
+        let m = m.build().unwrap();
+        let props = m.frame_properties(a);
+        assert!(props.is_kd45() && !props.is_s5());
+        assert!(m.is_kd45());
+    }
+}
