@@ -1,0 +1,428 @@
+//! Fusion with provenance: a knowledge map keeps one layer per source and a fused view of them.
+//!
+//! The report's knowledge map merges every map a robot is sent into one grid by one rule, the
+//! more confident reading, and so cannot tell what the robot saw from what it was told. Here each
+//! source (the robot's own map, each sender) keeps its own layer; the fused view is the same
+//! rule applied across the layers, and a cell that one source reads occupied and another free is
+//! a *contradiction*, counted overall and per region, instead of silently resolved.
+
+use fixedbitset::FixedBitSet;
+
+use crate::error::{Error, ErrorKind};
+use crate::geometry::GridGeometry;
+use crate::occupancy::{OccupancyGrid, Thresholds, UNKNOWN};
+use crate::region::Region;
+
+/// A source of a knowledge map (the robot's own map, or a robot it hears from).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[repr(transparent)]
+pub struct SourceId(u16);
+
+impl SourceId {
+    /// The position of the source, in the order sources were added.
+    pub fn index(self) -> usize {
+        usize::from(self.0)
+    }
+}
+
+/// How confident a value is, as a key whose maximum is the fused value: unknown below
+/// everything, then the distance from 50; on a tie, the higher (more occupied) value wins, since
+/// no further observation removes an obstacle.
+fn confidence(value: i8) -> (i16, i8) {
+    if value < 0 {
+        (-1, value)
+    } else {
+        ((i16::from(value) - 50).abs(), value)
+    }
+}
+
+/// The fusion of two cell values: the more confident one (see the module documentation).
+///
+/// The key is injective, so this is the maximum of a total order: commutative, associative and
+/// idempotent, and a known value never yields to unknown.
+pub fn fuse_values(a: i8, b: i8) -> i8 {
+    if confidence(b) > confidence(a) {
+        b
+    } else {
+        a
+    }
+}
+
+/// The cell-wise fusion of two grids.
+///
+/// # Errors
+/// [`ErrorKind::GeometryMismatch`] naming both geometries.
+pub fn fuse(a: &OccupancyGrid, b: &OccupancyGrid) -> Result<OccupancyGrid, Error> {
+    a.geometry().check_same(b.geometry())?;
+    let data = a
+        .data()
+        .iter()
+        .zip(b.data())
+        .map(|(&x, &y)| fuse_values(x, y))
+        .collect();
+    OccupancyGrid::from_data(*a.geometry(), data)
+}
+
+/// Cells some sources read occupied and others free.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Contradictions {
+    /// The contradictory cells.
+    pub cells: Region,
+    /// How many of them lie in each region of the knowledge map, in the order regions were added.
+    pub per_region: Vec<usize>,
+}
+
+impl Contradictions {
+    /// The number of contradictory cells.
+    pub fn count(&self) -> usize {
+        self.cells.len()
+    }
+}
+
+/// What merging a map into a knowledge map changed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FusionReport {
+    /// The source whose layer received the map.
+    pub source: SourceId,
+    /// Cells unknown in the fused view before and known (not −1) after.
+    pub newly_known: usize,
+    /// The same, per region of the knowledge map, in the order regions were added.
+    pub newly_known_per_region: Vec<usize>,
+    /// Cells whose fused value changed (newly known ones included).
+    pub changed: usize,
+    /// Every contradiction between sources after the merge.
+    pub contradictions: Contradictions,
+    /// Contradictions that were not there before the merge.
+    pub new_contradictions: usize,
+}
+
+/// A robot's knowledge map: one layer per source, and their fused view.
+///
+/// # Example
+/// ```
+/// use del_grid::{GridGeometry, KnowledgeMap, OccupancyGrid, Pose2, Region, Thresholds};
+/// let geometry = GridGeometry::new(Pose2::default(), 0.1, 3, 1)?;
+/// let mut knowledge = KnowledgeMap::new(geometry, Thresholds::default());
+/// let own = knowledge.add_source("carrier");
+/// let west = knowledge.add_source("west");
+/// knowledge.add_region("t2", Region::from_cell_box(geometry, 1..3, 0..1))?;
+/// knowledge.merge(own, &OccupancyGrid::from_data(geometry, vec![0, 100, -1])?)?;
+/// let report = knowledge.merge(west, &OccupancyGrid::from_data(geometry, vec![0, 0, 0])?)?;
+/// assert_eq!(report.newly_known, 1);
+/// assert_eq!(report.newly_known_per_region, vec![1]);
+/// assert_eq!(report.contradictions.count(), 1); // cell 1: the carrier saw it occupied, west free
+/// assert_eq!(report.contradictions.per_region, vec![1]);
+/// assert_eq!(knowledge.fused().data(), &[0, 100, 0]);
+/// # Ok::<(), del_grid::Error>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct KnowledgeMap {
+    geometry: GridGeometry,
+    thresholds: Thresholds,
+    names: Vec<String>,
+    layers: Vec<OccupancyGrid>,
+    fused: OccupancyGrid,
+    regions: Vec<(String, Region)>,
+}
+
+impl KnowledgeMap {
+    /// A knowledge map with no source and no region.
+    pub fn new(geometry: GridGeometry, thresholds: Thresholds) -> KnowledgeMap {
+        KnowledgeMap {
+            geometry,
+            thresholds,
+            names: Vec::new(),
+            layers: Vec::new(),
+            fused: OccupancyGrid::unknown(geometry),
+            regions: Vec::new(),
+        }
+    }
+
+    /// Add a source with an empty (unknown) layer. Adding a name twice returns its existing id.
+    ///
+    /// # Panics
+    /// Beyond 65 536 sources.
+    pub fn add_source(&mut self, name: impl Into<String>) -> SourceId {
+        let name = name.into();
+        if let Some(id) = self.source_id(&name) {
+            return id;
+        }
+        let id = SourceId(u16::try_from(self.names.len()).expect("at most 65536 sources"));
+        self.names.push(name);
+        self.layers.push(OccupancyGrid::unknown(self.geometry));
+        id
+    }
+
+    /// The id of a named source.
+    pub fn source_id(&self, name: &str) -> Option<SourceId> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|i| SourceId(i as u16))
+    }
+
+    /// The name of a source.
+    ///
+    /// # Errors
+    /// [`ErrorKind::UnknownSource`].
+    pub fn source_name(&self, source: SourceId) -> Result<&str, Error> {
+        self.check_source(source)?;
+        Ok(&self.names[source.index()])
+    }
+
+    /// The sources, in the order they were added.
+    pub fn sources(&self) -> impl Iterator<Item = (SourceId, &str)> + '_ {
+        self.names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (SourceId(i as u16), n.as_str()))
+    }
+
+    /// Add a named region in which fusions count newly known cells and contradictions; returns
+    /// its position in the per-region vectors.
+    ///
+    /// # Errors
+    /// [`ErrorKind::GeometryMismatch`] if the region lies on another grid.
+    pub fn add_region(&mut self, name: impl Into<String>, region: Region) -> Result<usize, Error> {
+        self.geometry.check_same(region.geometry())?;
+        self.regions.push((name.into(), region));
+        Ok(self.regions.len() - 1)
+    }
+
+    /// The regions, in the order they were added.
+    pub fn regions(&self) -> &[(String, Region)] {
+        &self.regions
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &GridGeometry {
+        &self.geometry
+    }
+
+    /// The thresholds contradictions are read with.
+    pub fn thresholds(&self) -> &Thresholds {
+        &self.thresholds
+    }
+
+    /// The fused view: per cell, the most confident value of any layer.
+    pub fn fused(&self) -> &OccupancyGrid {
+        &self.fused
+    }
+
+    /// The layer of one source.
+    ///
+    /// # Errors
+    /// [`ErrorKind::UnknownSource`].
+    pub fn layer(&self, source: SourceId) -> Result<&OccupancyGrid, Error> {
+        self.check_source(source)?;
+        Ok(&self.layers[source.index()])
+    }
+
+    fn check_source(&self, source: SourceId) -> Result<(), Error> {
+        if source.index() < self.layers.len() {
+            Ok(())
+        } else {
+            Err(Error::new(ErrorKind::UnknownSource {
+                id: source.0,
+                sources: self.layers.len(),
+            }))
+        }
+    }
+
+    /// Merge a map into a source's layer (cell by cell, the more confident reading), as when a
+    /// robot is sent another's map: every cell the sender holds is carried, and nothing the layer
+    /// held is lost.
+    ///
+    /// # Errors
+    /// [`ErrorKind::UnknownSource`], or [`ErrorKind::GeometryMismatch`] naming both geometries
+    /// (resample the map first with [`crate::resample::resample`]). On error nothing changes.
+    ///
+    /// # Complexity
+    /// O(cells × sources) for the contradiction count; the merge itself is O(cells).
+    pub fn merge(&mut self, source: SourceId, grid: &OccupancyGrid) -> Result<FusionReport, Error> {
+        self.update(source, grid, fuse_values)
+    }
+
+    /// Replace a source's layer, as when the robot's own SLAM map is revised: cells the new map
+    /// no longer holds are dropped from this layer (the fused view keeps them only if another
+    /// layer holds them).
+    ///
+    /// # Errors
+    /// As [`KnowledgeMap::merge`].
+    pub fn replace(
+        &mut self,
+        source: SourceId,
+        grid: &OccupancyGrid,
+    ) -> Result<FusionReport, Error> {
+        self.update(source, grid, |_, incoming| incoming)
+    }
+
+    fn update(
+        &mut self,
+        source: SourceId,
+        grid: &OccupancyGrid,
+        combine: impl Fn(i8, i8) -> i8,
+    ) -> Result<FusionReport, Error> {
+        self.check_source(source)?;
+        self.geometry.check_same(grid.geometry())?;
+        let contradictions_before = self.contradiction_mask();
+        let cells = self.geometry.cell_count();
+        let mut newly_known = FixedBitSet::with_capacity(cells);
+        let mut changed = 0;
+        let layer: Vec<i8> = self.layers[source.index()]
+            .data()
+            .iter()
+            .zip(grid.data())
+            .map(|(&old, &incoming)| combine(old, incoming))
+            .collect();
+        self.layers[source.index()] = OccupancyGrid::from_data(self.geometry, layer)?;
+        let fused: Vec<i8> = (0..cells)
+            .map(|i| {
+                self.layers
+                    .iter()
+                    .fold(UNKNOWN, |acc, l| fuse_values(acc, l.data()[i]))
+            })
+            .collect();
+        for (i, (&before, &after)) in self.fused.data().iter().zip(&fused).enumerate() {
+            if before != after {
+                changed += 1;
+                if before == UNKNOWN {
+                    newly_known.insert(i);
+                }
+            }
+        }
+        self.fused = OccupancyGrid::from_data(self.geometry, fused)?;
+        let contradictions = self.contradictions();
+        let mut new_contradictions = contradictions.cells.mask().clone();
+        new_contradictions.difference_with(&contradictions_before);
+        Ok(FusionReport {
+            source,
+            newly_known: newly_known.count_ones(..),
+            newly_known_per_region: self.per_region(&newly_known),
+            changed,
+            contradictions,
+            new_contradictions: new_contradictions.count_ones(..),
+        })
+    }
+
+    fn per_region(&self, mask: &FixedBitSet) -> Vec<usize> {
+        self.regions
+            .iter()
+            .map(|(_, region)| region.mask().intersection_count(mask))
+            .collect()
+    }
+
+    fn contradiction_mask(&self) -> FixedBitSet {
+        self.contradiction_mask_among(&self.layers.iter().collect::<Vec<_>>())
+    }
+
+    fn contradiction_mask_among(&self, layers: &[&OccupancyGrid]) -> FixedBitSet {
+        let (free, occupied) = (
+            self.thresholds.free_value(),
+            self.thresholds.occupied_value(),
+        );
+        let mut mask = FixedBitSet::with_capacity(self.geometry.cell_count());
+        for i in 0..self.geometry.cell_count() {
+            let (mut any_free, mut any_occupied) = (false, false);
+            for layer in layers {
+                let v = layer.data()[i];
+                any_free |= (0..=free).contains(&v);
+                any_occupied |= v >= occupied;
+            }
+            if any_free && any_occupied {
+                mask.insert(i);
+            }
+        }
+        mask
+    }
+
+    fn report(&self, mask: FixedBitSet) -> Contradictions {
+        let per_region = self.per_region(&mask);
+        Contradictions {
+            cells: Region::from_mask(self.geometry, mask).expect("one bit per cell"),
+            per_region,
+        }
+    }
+
+    /// Every cell that some source reads occupied and another free.
+    pub fn contradictions(&self) -> Contradictions {
+        self.report(self.contradiction_mask())
+    }
+
+    /// The cells on which two sources disagree (one occupied, the other free): for the robot's own
+    /// source and a sender, what it saw against what it was told.
+    ///
+    /// # Errors
+    /// [`ErrorKind::UnknownSource`].
+    pub fn contradictions_between(
+        &self,
+        a: SourceId,
+        b: SourceId,
+    ) -> Result<Contradictions, Error> {
+        let (a, b) = (self.layer(a)?, self.layer(b)?);
+        Ok(self.report(self.contradiction_mask_among(&[a, b])))
+    }
+
+    /// Per cell, the source whose reading the fused view shows (the first in source order, on a
+    /// tie), or `None` where every layer is unknown.
+    pub fn provenance(&self) -> Vec<Option<SourceId>> {
+        self.fused
+            .data()
+            .iter()
+            .enumerate()
+            .map(|(i, &fused)| {
+                if fused == UNKNOWN {
+                    return None;
+                }
+                self.layers
+                    .iter()
+                    .position(|l| l.data()[i] == fused)
+                    .map(|s| SourceId(s as u16))
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Pose2;
+
+    #[test]
+    fn the_more_confident_reading_wins_and_occupied_breaks_ties() {
+        assert_eq!(fuse_values(-1, 40), 40);
+        assert_eq!(fuse_values(40, 10), 10);
+        assert_eq!(fuse_values(0, 100), 100);
+        assert_eq!(fuse_values(100, 0), 100);
+        assert_eq!(fuse_values(30, 70), 70);
+    }
+
+    #[test]
+    fn replace_drops_what_the_source_no_longer_holds() {
+        let g = GridGeometry::new(Pose2::default(), 1.0, 2, 1).unwrap();
+        let mut k = KnowledgeMap::new(g, Thresholds::default());
+        let own = k.add_source("own");
+        k.merge(own, &OccupancyGrid::from_data(g, vec![0, 100]).unwrap())
+            .unwrap();
+        let report = k
+            .replace(own, &OccupancyGrid::from_data(g, vec![0, -1]).unwrap())
+            .unwrap();
+        assert_eq!(report.changed, 1);
+        assert_eq!(k.fused().data(), &[0, -1]);
+        assert_eq!(k.provenance(), vec![Some(own), None]);
+    }
+
+    #[test]
+    fn errors_leave_the_map_unchanged() {
+        let g = GridGeometry::new(Pose2::default(), 1.0, 2, 1).unwrap();
+        let other = GridGeometry::new(Pose2::default(), 0.5, 2, 1).unwrap();
+        let mut k = KnowledgeMap::new(g, Thresholds::default());
+        let own = k.add_source("own");
+        let e = k.merge(own, &OccupancyGrid::free(other)).unwrap_err();
+        assert!(e.to_string().contains("resolution"), "{e}");
+        let e = k.merge(SourceId(7), &OccupancyGrid::free(g)).unwrap_err();
+        assert!(e.to_string().contains("source #7"), "{e}");
+        assert_eq!(k.fused().data(), &[-1, -1]);
+        assert_eq!(k.add_source("own"), own);
+    }
+}
