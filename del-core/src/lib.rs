@@ -68,7 +68,7 @@ pub use formula::{Formula, Group};
 pub use ids::{AgentId, AtomId, EventId, FrameId, WorldId};
 pub use model::{KripkeModel, ModelBuilder, Relation, Valuations};
 pub use sets::{DenseId, EventSet, IdSet, WorldSet};
-pub use table::{AtomFamily, KnowledgeRow, KnowledgeTable, Viewpoint};
+pub use table::{trace, AtomFamily, KnowledgeRow, KnowledgeTable, TraceError, TraceStep, Viewpoint};
 pub use update::{Applicability, ObservabilitySemantics, Outcome, Update, UpdateConfig};
 pub use vocab::{AtomName, Vocabulary};
 pub use wellformed::{check_formula, MAX_FORMULA_DEPTH};

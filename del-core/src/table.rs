@@ -4,9 +4,10 @@
 //! set without a value is knowledge that it does not, and ∅ is an agent that considers no
 //! world possible at all.
 
-use crate::error::{ParseError, ParseErrorKind};
+use crate::error::{EventError, ParseError, ParseErrorKind};
+use crate::event::EventModel;
 use crate::formula::Group;
-use crate::ids::{AgentId, AtomId};
+use crate::ids::{AgentId, AtomId, EventId};
 use crate::model::KripkeModel;
 use crate::sets::WorldSet;
 use crate::vocab::{is_identifier, Vocabulary};
@@ -275,6 +276,99 @@ impl fmt::Display for KnowledgeTable {
         }
         Ok(())
     }
+}
+
+/// One step of a trace: an action and, for a branching action, the event observed.
+#[derive(Clone, Copy, Debug)]
+pub struct TraceStep<'a> {
+    /// The action.
+    pub action: &'a EventModel,
+    /// The designated event that happened, when the action has several.
+    pub outcome: Option<EventId>,
+}
+
+/// Why a trace stopped.
+#[derive(Clone, PartialEq, Eq, Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum TraceError {
+    /// The action of step `step` (1-based) is not applicable.
+    #[error("step {step}: {action} is not applicable")]
+    NotApplicable {
+        /// The 1-based step.
+        step: usize,
+        /// The action's name.
+        action: String,
+    },
+    /// The outcome asked for does not occur at any designated world.
+    #[error("step {step}: event {event} of {action} does not occur at any designated world")]
+    OutcomeImpossible {
+        /// The 1-based step.
+        step: usize,
+        /// The action's name.
+        action: String,
+        /// The event's name.
+        event: String,
+    },
+    /// The action failed to apply.
+    #[error("step {step}: {source}")]
+    Update {
+        /// The 1-based step.
+        step: usize,
+        /// What went wrong.
+        source: EventError,
+    },
+}
+
+/// Applies `steps` to `initial` one after another, restricting to the observed outcome where
+/// one is given, and tabulates `family` for `views` after each: the first row is `initial`,
+/// then one row per step, labelled `action` or `action → event`.
+///
+/// # Errors
+///
+/// A [`TraceError`] naming the step that could not be taken.
+pub fn trace(
+    initial: &KripkeModel,
+    steps: &[TraceStep<'_>],
+    family: AtomFamily,
+    views: Vec<Viewpoint>,
+) -> Result<(KnowledgeTable, Vec<KripkeModel>), TraceError> {
+    let mut table = KnowledgeTable::new(initial.vocab(), family, views);
+    table.push("initial", initial);
+    let mut states = vec![initial.clone()];
+    for (index, step) in steps.iter().enumerate() {
+        let number = index + 1;
+        let current = states.last().unwrap_or(initial);
+        let update = current
+            .update(step.action)
+            .map_err(|source| TraceError::Update { step: number, source })?
+            .ok_or_else(|| TraceError::NotApplicable {
+                step: number,
+                action: step.action.name().to_owned(),
+            })?;
+        let (label, next) = match step.outcome {
+            None => (step.action.name().to_owned(), update.model),
+            Some(event) => {
+                let event_name = if event.index() < step.action.num_events() {
+                    step.action.event(event).name().to_owned()
+                } else {
+                    event.to_string()
+                };
+                let outcome = update
+                    .outcomes()
+                    .into_iter()
+                    .find(|o| o.event == event)
+                    .ok_or_else(|| TraceError::OutcomeImpossible {
+                        step: number,
+                        action: step.action.name().to_owned(),
+                        event: event_name.clone(),
+                    })?;
+                (format!("{} → {event_name}", step.action.name()), outcome.model)
+            }
+        };
+        table.push(label, &next);
+        states.push(next);
+    }
+    Ok((table, states))
 }
 
 #[cfg(test)]
