@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use del_plan::epddl::{parse_file, Diagnostic, SourceMap};
+use del_plan::epddl::{has_errors, load_task, parse_file, Diagnostic, DiagnosticKind, SourceMap};
 
 fn corpus() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/epddl")
@@ -49,4 +49,98 @@ fn every_corpus_file_parses_without_errors() {
             render(&sources, &diagnostics)
         );
     }
+}
+
+/// Every (domain, problem) pair of the corpus, as paths relative to the corpus root.
+fn pairs() -> Vec<(PathBuf, PathBuf)> {
+    let root = corpus();
+    let mut pairs = vec![(
+        root.join("tests/domain.epddl"),
+        root.join("tests/problem.epddl"),
+    )];
+    let mut domains: Vec<_> = std::fs::read_dir(root.join("domains"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    domains.sort();
+    for dir in domains {
+        let mut files = Vec::new();
+        epddl_files(&dir, &mut files);
+        let (domain_files, problems): (Vec<_>, Vec<_>) =
+            files.into_iter().partition(|p| p.parent() == Some(&dir));
+        assert_eq!(domain_files.len(), 1, "{}", dir.display());
+        for problem in problems {
+            pairs.push((domain_files[0].clone(), problem));
+        }
+    }
+    pairs
+}
+
+fn check_pair(
+    domain: &Path,
+    problem: &Path,
+    library: Option<&Path>,
+) -> (SourceMap, Vec<Diagnostic>) {
+    let mut sources = SourceMap::new();
+    let d = sources.load(domain).unwrap();
+    let p = sources.load(problem).unwrap();
+    let libs: Vec<_> = library
+        .into_iter()
+        .map(|l| sources.load(l).unwrap())
+        .collect();
+    let (task, diagnostics) = load_task(&mut sources, d, Some(p), &libs);
+    assert!(task.is_some(), "{}", render(&sources, &diagnostics));
+    (sources, diagnostics)
+}
+
+#[test]
+fn every_corpus_pair_type_checks_with_the_built_in_libraries() {
+    let pairs = pairs();
+    assert_eq!(pairs.len(), 20);
+    for (domain, problem) in pairs {
+        // Grapevine names no library (its `:action-type-libraries` is commented out); plank's
+        // counts were measured with `-l libraries/intermediate.epddl`, so give it that file.
+        let library = domain
+            .ends_with("Grapevine/gra.epddl")
+            .then(|| corpus().join("libraries/intermediate.epddl"));
+        let (sources, diagnostics) = check_pair(&domain, &problem, library.as_deref());
+        assert!(
+            !has_errors(&diagnostics),
+            "{}:\n{}",
+            problem.display(),
+            render(&sources, &diagnostics)
+        );
+    }
+}
+
+#[test]
+fn every_corpus_pair_type_checks_with_the_corpus_library_file_as_plank_was_run() {
+    let library = corpus().join("libraries/intermediate.epddl");
+    for (domain, problem) in pairs() {
+        let (sources, diagnostics) = check_pair(&domain, &problem, Some(&library));
+        assert!(
+            !has_errors(&diagnostics),
+            "{}:\n{}",
+            problem.display(),
+            render(&sources, &diagnostics)
+        );
+    }
+}
+
+#[test]
+fn grapevine_without_a_library_reports_its_unknown_action_types() {
+    let root = corpus().join("domains/Grapevine");
+    let mut sources = SourceMap::new();
+    let d = sources.load(root.join("gra.epddl")).unwrap();
+    let p = sources
+        .load(root.join("instances/problem_1.epddl"))
+        .unwrap();
+    let (_, diagnostics) = load_task(&mut sources, d, Some(p), &[]);
+    let unknown: Vec<_> = diagnostics
+        .iter()
+        .filter(|d| d.kind() == DiagnosticKind::UndeclaredActionType)
+        .map(|d| d.line_col())
+        .collect();
+    // `public-ontic` twice, `private-announcement` once.
+    assert_eq!(unknown, [(26, 23), (40, 23), (54, 23)]);
 }

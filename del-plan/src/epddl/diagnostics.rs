@@ -87,6 +87,9 @@ pub enum DiagnosticKind {
     EventConditionViolated,
     /// A formula of a finitary S5 theory that is not of an admissible shape.
     InadmissibleTheoryFormula,
+    /// A modality where only propositional formulas are allowed (a list-comprehension
+    /// condition).
+    ModalityNotAllowed,
     /// The task declares no agent.
     NoAgents,
     /// A required section (`:init`, `:goal`, …) is missing.

@@ -29,9 +29,13 @@ mod diagnostics;
 pub mod lexer;
 mod parser;
 mod source;
+mod task;
 mod typecheck;
 
 pub use diagnostics::{has_errors, Diagnostic, DiagnosticKind, DisplayDiagnostic, Severity};
 pub use parser::{parse_domain, parse_file, parse_library, parse_problem};
 pub use source::{FileId, Location, Source, SourceMap, Span};
-pub use typecheck::{check_task, CheckedTask};
+pub use task::{load_task, LoadedTask, Task};
+pub use typecheck::{
+    check_task, CheckedTask, Entity, EntityKind, PredicateSig, TypeId, TypeSet, TypeTable,
+};
