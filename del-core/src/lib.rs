@@ -50,6 +50,8 @@ pub mod frames;
 mod formula;
 mod ids;
 mod model;
+pub mod puzzles;
+pub mod reference;
 mod sets;
 pub mod table;
 mod update;

@@ -1,0 +1,246 @@
+//! Property tests of the laws of the logic on random models (up to 30 worlds, 3 agents):
+//! the bitset evaluator agrees with the naive reference (oracle), contraction preserves
+//! truth, [!⊤] is the identity up to bisimulation, public and semi-private updates keep S5
+//! models S5, D_{a} = K_a, and C_G → E_G → K_a for a ∈ G.
+
+use del_core::action_type::public_announcement;
+use del_core::{
+    reference, ActionKind, ActionType, AgentId, AtomId, Event, EventModel, Formula, Group,
+    KripkeModel, ModelBuilder, Observer, ObserverRule, Visibility, Vocabulary, WorldId,
+};
+use proptest::prelude::*;
+use std::sync::{Arc, OnceLock};
+
+fn vocab() -> Arc<Vocabulary> {
+    static VOCAB: OnceLock<Arc<Vocabulary>> = OnceLock::new();
+    VOCAB
+        .get_or_init(|| Arc::new(Vocabulary::with_names(["a", "b", "c"], ["p", "q", "r"]).unwrap()))
+        .clone()
+}
+
+const AGENTS: usize = 3;
+const ATOMS: usize = 3;
+
+/// A random model: valuations, arbitrary relations, a non-empty designated set.
+fn arb_model(max_worlds: usize) -> impl Strategy<Value = KripkeModel> {
+    (1..=max_worlds).prop_flat_map(|n| {
+        (
+            prop::collection::vec(prop::collection::vec(any::<bool>(), ATOMS), n),
+            prop::collection::vec(prop::collection::vec((0..n, 0..n), 0..3 * n), AGENTS),
+            prop::collection::vec(any::<bool>(), n),
+        )
+            .prop_map(move |(vals, edges, designated)| build(n, &vals, |b| {
+                for (a, list) in edges.iter().enumerate() {
+                    for &(x, y) in list {
+                        b.add_edge(AgentId::new(a), WorldId::new(x), WorldId::new(y));
+                    }
+                }
+            }, &designated))
+    })
+}
+
+/// A random S5 model: each agent's relation is the equivalence of a random labelling.
+fn arb_s5_model(max_worlds: usize) -> impl Strategy<Value = KripkeModel> {
+    (1..=max_worlds).prop_flat_map(|n| {
+        (
+            prop::collection::vec(prop::collection::vec(any::<bool>(), ATOMS), n),
+            prop::collection::vec(prop::collection::vec(0..4usize, n), AGENTS),
+            prop::collection::vec(any::<bool>(), n),
+        )
+            .prop_map(move |(vals, labels, designated)| build(n, &vals, |b| {
+                for (a, label) in labels.iter().enumerate() {
+                    for x in 0..n {
+                        for y in 0..n {
+                            if label[x] == label[y] {
+                                b.add_edge(AgentId::new(a), WorldId::new(x), WorldId::new(y));
+                            }
+                        }
+                    }
+                }
+            }, &designated))
+    })
+}
+
+fn build(
+    n: usize,
+    vals: &[Vec<bool>],
+    edges: impl FnOnce(&mut ModelBuilder),
+    designated: &[bool],
+) -> KripkeModel {
+    let mut b = ModelBuilder::new(vocab());
+    for val in vals {
+        b.add_world((0..ATOMS).filter(|&p| val[p]).map(AtomId::new));
+    }
+    edges(&mut b);
+    let mut any = false;
+    for (w, &d) in designated.iter().enumerate() {
+        if d {
+            b.designate(WorldId::new(w));
+            any = true;
+        }
+    }
+    if !any {
+        b.designate(WorldId::new(n - 1));
+    }
+    b.build().unwrap()
+}
+
+fn arb_group() -> impl Strategy<Value = Group> {
+    prop_oneof![
+        Just(Group::All),
+        prop::collection::vec(0..AGENTS, 1..=AGENTS).prop_map(|v| Group::of(v.into_iter().map(AgentId::new))),
+    ]
+}
+
+fn arb_agent() -> impl Strategy<Value = AgentId> {
+    (0..AGENTS).prop_map(AgentId::new)
+}
+
+/// Random formulas over the fixed vocabulary, including announcements and events of random
+/// public announcements.
+fn arb_formula() -> impl Strategy<Value = Formula> {
+    let leaf = prop_oneof![
+        Just(Formula::True),
+        Just(Formula::False),
+        (0..ATOMS).prop_map(|p| Formula::atom(AtomId::new(p))),
+    ];
+    leaf.prop_recursive(4, 24, 3, |inner| {
+        prop_oneof![
+            inner.clone().prop_map(Formula::not),
+            prop::collection::vec(inner.clone(), 2..4).prop_map(Formula::and),
+            prop::collection::vec(inner.clone(), 2..4).prop_map(Formula::or),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::implies(a, b)),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::iff(a, b)),
+            prop::collection::vec(inner.clone(), 0..4).prop_map(Formula::one_of),
+            (arb_agent(), inner.clone()).prop_map(|(a, f)| Formula::knows(a, f)),
+            (arb_agent(), inner.clone()).prop_map(|(a, f)| Formula::knows_whether(a, f)),
+            (arb_group(), inner.clone()).prop_map(|(g, f)| Formula::everybody(g, f)),
+            (arb_group(), inner.clone()).prop_map(|(g, f)| Formula::common(g, f)),
+            (arb_group(), inner.clone()).prop_map(|(g, f)| Formula::distributed(g, f)),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::announce(a, b)),
+            (inner.clone(), inner.clone(), any::<bool>()).prop_map(|(announced, body, pos)| {
+                let action = Arc::new(public_announcement("ann", vocab(), announced).unwrap());
+                let event = action.event_by_name(if pos { "pos" } else { "neg" }).unwrap();
+                Formula::after(action, event, body)
+            }),
+        ]
+    })
+}
+
+/// A random semi-private action (sensing or announcement) of a random formula, each agent
+/// observing fully or partially at random.
+fn arb_semi_private(kind: ActionKind) -> impl Strategy<Value = EventModel> {
+    (arb_formula(), prop::collection::vec(any::<bool>(), AGENTS)).prop_map(move |(phi, fully)| {
+        let observers: Vec<(AgentId, ObserverRule)> = fully
+            .iter()
+            .enumerate()
+            .map(|(a, &f)| {
+                let o = if f { Observer::Fully } else { Observer::Partially };
+                (AgentId::new(a), o.into())
+            })
+            .collect();
+        ActionType::new(Visibility::SemiPrivate, kind)
+            .build(
+                "act",
+                vocab(),
+                vec![
+                    Event::epistemic("pos", phi.clone()),
+                    Event::epistemic("neg", Formula::not(phi)),
+                ],
+                &observers,
+                None,
+            )
+            .unwrap()
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(160))]
+
+    #[test]
+    fn bitset_evaluator_agrees_with_the_naive_reference(m in arb_model(30), f in arb_formula()) {
+        let ext = m.extension(&f).unwrap();
+        for w in m.worlds() {
+            prop_assert_eq!(ext.contains(w), reference::holds(&m, w, &f).unwrap(), "world {}: {}", w, f.display(m.vocab()));
+        }
+    }
+
+    #[test]
+    fn contraction_preserves_truth(m in arb_model(30), f in arb_formula()) {
+        let contracted = m.contract();
+        prop_assert!(contracted.num_worlds() <= m.generated_submodel().num_worlds());
+        prop_assert_eq!(m.satisfies(&f).unwrap(), contracted.satisfies(&f).unwrap());
+        prop_assert!(contracted.is_bisimilar(&m));
+        // Contraction is idempotent and canonical.
+        prop_assert_eq!(contracted.contract().num_worlds(), contracted.num_worlds());
+        prop_assert_eq!(contracted.canonical(), m.canonical());
+    }
+
+    #[test]
+    fn announcing_true_is_the_identity_up_to_bisimulation(m in arb_model(30)) {
+        let action = public_announcement("top", vocab(), Formula::True).unwrap();
+        let after = m.update(&action).unwrap().expect("⊤ is always announceable");
+        prop_assert!(after.model.is_bisimilar(&m));
+        prop_assert_eq!(after.model.canonical().hash_value(), m.canonical().hash_value());
+    }
+
+    #[test]
+    fn public_and_semi_private_updates_keep_s5(
+        m in arb_s5_model(20),
+        announced in arb_formula(),
+        sensing in arb_semi_private(ActionKind::Sensing),
+        telling in arb_semi_private(ActionKind::Announcement),
+    ) {
+        prop_assert!(m.is_s5());
+        let public = public_announcement("pub", vocab(), announced).unwrap();
+        for action in [&public, &sensing, &telling] {
+            if let Some(update) = m.update(action).unwrap() {
+                prop_assert!(update.model.is_s5(), "{} broke S5", action.name());
+                for outcome in update.outcomes() {
+                    prop_assert!(outcome.model.is_s5());
+                    prop_assert!(outcome.model.vacuity_audit().is_empty());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn distributed_knowledge_of_one_agent_is_knowledge(m in arb_model(30), f in arb_formula(), a in arb_agent()) {
+        let d = m.extension(&Formula::distributed(Group::of([a]), f.clone())).unwrap();
+        let k = m.extension(&Formula::knows(a, f)).unwrap();
+        prop_assert_eq!(d, k);
+    }
+
+    #[test]
+    fn common_implies_everybody_implies_each(m in arb_model(30), f in arb_formula(), g in arb_group()) {
+        let c = m.extension(&Formula::common(g.clone(), f.clone())).unwrap();
+        let e = m.extension(&Formula::everybody(g.clone(), f.clone())).unwrap();
+        prop_assert!(c.is_subset(&e));
+        for a in g.members(AGENTS) {
+            let k = m.extension(&Formula::knows(a, f.clone())).unwrap();
+            prop_assert!(e.is_subset(&k));
+        }
+    }
+
+    #[test]
+    fn printing_then_parsing_is_the_identity(f in arb_formula()) {
+        let v = vocab();
+        let actions: Vec<Arc<EventModel>> = f
+            .subformulas()
+            .into_iter()
+            .filter_map(|s| match s {
+                Formula::After { action, .. } => Some(action.clone()),
+                _ => None,
+            })
+            .collect();
+        // Every random event model is called "ann"; parse against the first and compare the
+        // printed forms, which name actions rather than hold them.
+        let text = f.display(&v).to_string();
+        let ctx = del_core::parse::ParseContext::new(&v).with_actions(&actions);
+        let parsed = ctx.parse(&text).unwrap();
+        prop_assert_eq!(parsed.display(&v).to_string(), text);
+        if actions.len() <= 1 {
+            prop_assert_eq!(parsed, f);
+        }
+    }
+}
