@@ -45,6 +45,7 @@ pub mod parse;
 pub mod bisim;
 mod check;
 pub mod error;
+mod dot;
 mod event;
 pub mod frames;
 mod formula;
@@ -74,3 +75,8 @@ pub use table::{trace, AtomFamily, KnowledgeRow, KnowledgeTable, TraceError, Tra
 pub use update::{Applicability, ObservabilitySemantics, Outcome, Update, UpdateConfig};
 pub use vocab::{AtomName, Vocabulary};
 pub use wellformed::{check_formula, MAX_FORMULA_DEPTH};
+
+/// The README's quickstart, compiled and run as a doc test so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+struct ReadmeQuickstart;
