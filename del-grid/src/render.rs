@@ -275,9 +275,11 @@ fn with_legend(map: RgbImage, first: u32, last: u32) -> RgbImage {
     let bar_height = 8;
     let margin = 4;
     let legend_height = margin + bar_height + margin + text_height + margin;
-    let width = map
-        .width
-        .max(2 * margin + 4 * text_width(&last.to_string(), glyph_scale));
+    // Wide enough for both labels and a gap between them; a narrower map is padded with white.
+    let labels = text_width(&first.to_string(), glyph_scale)
+        + text_width(&last.to_string(), glyph_scale)
+        + 4 * glyph_scale;
+    let width = map.width.max(2 * margin + labels);
     let mut image = RgbImage::filled(width, map.height + legend_height, [255, 255, 255]);
     for y in 0..map.height {
         for x in 0..map.width {

@@ -1,0 +1,265 @@
+//! Integration tests of map files: round trips, the 205 case, malformed files, atomic writes.
+
+use std::fs;
+use std::path::Path;
+
+use del_grid::mapfile::{self, load_map, save_map, MapMode, SaveOptions};
+use del_grid::{ErrorKind, GridGeometry, OccupancyGrid, Pose2, Thresholds};
+use proptest::prelude::*;
+
+fn geometry(width: usize, height: usize) -> GridGeometry {
+    GridGeometry::new(Pose2::new(-3.25, 1.5, 0.0), 0.05, width, height).unwrap()
+}
+
+fn grid_with(values: impl Strategy<Value = i8> + Clone) -> impl Strategy<Value = OccupancyGrid> {
+    (1usize..24, 1usize..24).prop_flat_map(move |(w, h)| {
+        proptest::collection::vec(values.clone(), w * h)
+            .prop_map(move |data| OccupancyGrid::from_data(geometry(w, h), data).unwrap())
+    })
+}
+
+fn trinary() -> impl Strategy<Value = i8> + Clone {
+    prop_oneof![Just(-1i8), Just(0i8), Just(100i8)]
+}
+
+fn any_value() -> impl Strategy<Value = i8> + Clone {
+    -1i8..=100
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn trinary_round_trip_is_exact(grid in grid_with(trinary()), negate in any::<bool>()) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("map.yaml");
+        let options = SaveOptions { negate, ..SaveOptions::default() };
+        save_map(&grid, &path, &options).unwrap();
+        let loaded = load_map(&path).unwrap();
+        prop_assert_eq!(&loaded.grid, &grid);
+        prop_assert_eq!(loaded.metadata.mode, MapMode::Trinary);
+        prop_assert_eq!(loaded.metadata.negate, negate);
+        // Saving what was loaded writes the same bytes.
+        let again = dir.path().join("again.yaml");
+        save_map(&loaded.grid, &again, &options).unwrap();
+        prop_assert_eq!(fs::read(dir.path().join("map.pgm")).unwrap(), fs::read(dir.path().join("again.pgm")).unwrap());
+    }
+
+    #[test]
+    fn trinary_keeps_every_reading(grid in grid_with(any_value())) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("map.yaml");
+        save_map(&grid, &path, &SaveOptions::default()).unwrap();
+        let loaded = load_map(&path).unwrap();
+        let t = Thresholds::default();
+        let before: Vec<_> = grid.states(&t).collect();
+        let after: Vec<_> = loaded.grid.states(&t).collect();
+        prop_assert_eq!(before, after);
+    }
+
+    #[test]
+    fn raw_round_trip_is_exact(grid in grid_with(any_value())) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("raw.yaml");
+        save_map(&grid, &path, &SaveOptions { mode: MapMode::Raw, ..SaveOptions::default() }).unwrap();
+        prop_assert_eq!(load_map(&path).unwrap().grid, grid);
+    }
+
+    #[test]
+    fn scale_with_thresholds_zero_and_one_is_exact(grid in grid_with(0i8..=100), negate in any::<bool>()) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("scale.yaml");
+        let options = SaveOptions {
+            mode: MapMode::Scale,
+            negate,
+            thresholds: Thresholds::new(1.0, 0.0).unwrap(),
+        };
+        save_map(&grid, &path, &options).unwrap();
+        prop_assert_eq!(load_map(&path).unwrap().grid, grid);
+    }
+}
+
+#[test]
+fn grey_205_loads_as_unknown_and_a_free_threshold_of_0_25_would_not() {
+    // The floor plan of the report writes unknown as grey 205, an occupancy of 50/255 = 0.19608.
+    // Against map_saver's 0.196 that is above the free threshold: unknown. Against 0.25 it is
+    // below it, and every unobserved cell of the plan arrives as free space.
+    let dir = tempfile::tempdir().unwrap();
+    fs::write(dir.path().join("plan.pgm"), b"P5 3 1 255\n\x00\xcd\xfe").unwrap();
+    let yaml = |free: &str| {
+        format!("image: plan.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: {free}\n")
+    };
+    fs::write(dir.path().join("right.yaml"), yaml("0.196")).unwrap();
+    fs::write(dir.path().join("wrong.yaml"), yaml("0.25")).unwrap();
+    assert_eq!(
+        load_map(dir.path().join("right.yaml")).unwrap().grid.data(),
+        &[100, -1, 0]
+    );
+    assert_eq!(
+        load_map(dir.path().join("wrong.yaml")).unwrap().grid.data(),
+        &[100, 0, 0]
+    );
+}
+
+#[test]
+fn the_first_picture_row_is_the_top_of_the_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = geometry(2, 3);
+    let mut grid = OccupancyGrid::free(g);
+    grid.set(del_grid::Cell::new(1, 0), 100).unwrap();
+    let path = dir.path().join("m.yaml");
+    save_map(&grid, &path, &SaveOptions::default()).unwrap();
+    let image = mapfile::parse_pgm(
+        &fs::read(dir.path().join("m.pgm")).unwrap(),
+        Path::new("m.pgm"),
+    )
+    .unwrap();
+    // Grid row 0 (at the origin) is the last picture row.
+    assert_eq!(image.pixels, vec![254, 254, 254, 254, 254, 0]);
+    let yaml = fs::read_to_string(&path).unwrap();
+    assert!(
+        yaml.contains("image: m.pgm\n") && yaml.contains("origin: [-3.25, 1.5, 0.0]\n"),
+        "{yaml}"
+    );
+    assert!(yaml.contains("free_thresh: 0.196\n"), "{yaml}");
+}
+
+fn write_map(dir: &Path, yaml: &str, pgm: &[u8]) -> std::path::PathBuf {
+    fs::write(dir.join("m.pgm"), pgm).unwrap();
+    let path = dir.join("m.yaml");
+    fs::write(&path, yaml).unwrap();
+    path
+}
+
+const GOOD_YAML: &str = "image: m.pgm\nmode: trinary\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+
+#[test]
+fn malformed_yaml_names_the_file_line_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "resolution: 0.05",
+            "resolution: -1",
+            ":3:13: field `resolution`: must be finite and > 0",
+        ),
+        (
+            "mode: trinary",
+            "mode: fancy",
+            ":2:7: field `mode`: `fancy` is not one of",
+        ),
+        ("negate: 0", "negate: 2", ":5:9: field `negate`"),
+        (
+            "origin: [0, 0, 0]",
+            "origin: 0",
+            ":4:9: field `origin`: expected `[x, y, yaw]`",
+        ),
+        (
+            "occupied_thresh: 0.65",
+            "occupied_thresh: 1.5",
+            ":6:18: field `occupied_thresh`",
+        ),
+        ("image: m.pgm", "image m.pgm", ":1:1: expected `key: value`"),
+        ("image: m.pgm", "  image: m.pgm", ":1:1: nested values"),
+    ];
+    for (from, to, expected) in cases {
+        let path = write_map(
+            dir.path(),
+            &GOOD_YAML.replace(from, to),
+            b"P5 1 1 255\n\xfe",
+        );
+        let error = load_map(&path).unwrap_err();
+        assert!(matches!(error.kind(), ErrorKind::Yaml { .. }), "{error:?}");
+        let message = error.to_string();
+        assert!(
+            message.starts_with(&path.display().to_string()),
+            "{message}"
+        );
+        assert!(message.contains(expected), "{message} lacks {expected}");
+    }
+}
+
+#[test]
+fn malformed_images_name_the_image_file() {
+    let dir = tempfile::tempdir().unwrap();
+    for (pgm, expected) in [
+        (&b"P5 2 2 255\n\xfe\xfe"[..], "truncated"),
+        (b"GIF89a", "not a PGM"),
+        (b"P5 2 2 15\n\x00\x00\x00\x00", "maxval 15"),
+    ] {
+        let path = write_map(dir.path(), GOOD_YAML, pgm);
+        let message = load_map(&path).unwrap_err().to_string();
+        assert!(message.contains("m.pgm (byte"), "{message}");
+        assert!(message.contains(expected), "{message}");
+    }
+    fs::remove_file(dir.path().join("m.pgm")).unwrap();
+    let error = load_map(dir.path().join("m.yaml")).unwrap_err();
+    assert!(
+        matches!(error.kind(), ErrorKind::Io { path, .. } if path.ends_with("m.pgm")),
+        "{error:?}"
+    );
+    let error = load_map(dir.path().join("absent.yaml")).unwrap_err();
+    assert!(error.to_string().contains("absent.yaml"), "{error}");
+}
+
+#[test]
+fn a_failed_save_leaves_the_good_map_in_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("map.yaml");
+    let good = OccupancyGrid::from_data(geometry(2, 1), vec![0, 100]).unwrap();
+    save_map(&good, &path, &SaveOptions::default()).unwrap();
+    let (yaml_before, pgm_before) = (
+        fs::read(&path).unwrap(),
+        fs::read(dir.path().join("map.pgm")).unwrap(),
+    );
+
+    // Scale mode cannot write an unknown cell into a PGM: refused before anything is written.
+    let with_unknown = OccupancyGrid::from_data(geometry(2, 1), vec![-1, 100]).unwrap();
+    let scale = SaveOptions {
+        mode: MapMode::Scale,
+        ..SaveOptions::default()
+    };
+    let error = save_map(&with_unknown, &path, &scale).unwrap_err();
+    assert!(
+        matches!(error.kind(), ErrorKind::Unrepresentable { .. }),
+        "{error:?}"
+    );
+
+    // The YAML's temporary file cannot be created (a directory stands in its place): the save
+    // fails after the image's temporary was written, and neither target may have changed.
+    let other = OccupancyGrid::from_data(geometry(2, 1), vec![100, 0]).unwrap();
+    let temp = dir
+        .path()
+        .join(format!(".map.yaml.tmp{}", std::process::id()));
+    fs::create_dir(&temp).unwrap();
+    let error = save_map(&other, &path, &SaveOptions::default()).unwrap_err();
+    assert!(
+        matches!(error.kind(), ErrorKind::Io { path: p, .. } if p == &path),
+        "{error:?}"
+    );
+    fs::remove_dir(&temp).unwrap();
+
+    assert_eq!(fs::read(&path).unwrap(), yaml_before);
+    assert_eq!(fs::read(dir.path().join("map.pgm")).unwrap(), pgm_before);
+    assert_eq!(load_map(&path).unwrap().grid, good);
+    let leftovers: Vec<_> = fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn raw_pixels_that_are_not_values_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write_map(
+        dir.path(),
+        &GOOD_YAML.replace("trinary", "raw"),
+        b"P5 2 1 255\n\x64\xc8",
+    );
+    let message = load_map(&path).unwrap_err().to_string();
+    assert!(
+        message.contains("raw pixel 200 at row 0, column 1"),
+        "{message}"
+    );
+}
