@@ -113,7 +113,8 @@ pub enum DiagnosticKind {
 /// let (_, diagnostics) = parse_domain(&sources, file);
 /// assert_eq!(diagnostics[0].kind(), DiagnosticKind::UnexpectedEof);
 /// assert_eq!(diagnostics[0].display(&sources).to_string(),
-///            "d.epddl:2:12: error: unexpected end of file: expected `)` (in types declaration)");
+///            "d.epddl:2:12: error: unexpected end of file: expected a name, `-` or `)` \
+///             (in types declaration)");
 /// ```
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Diagnostic {
