@@ -142,7 +142,10 @@ impl ActionType {
     /// Whether the type has a `nil` event for oblivious agents.
     #[must_use]
     pub fn has_nil(self) -> bool {
-        matches!(self.visibility, Visibility::Private | Visibility::QuasiPrivate)
+        matches!(
+            self.visibility,
+            Visibility::Private | Visibility::QuasiPrivate
+        )
     }
 
     /// The ways of observing the type admits, in frame order.
@@ -152,7 +155,9 @@ impl ActionType {
             Visibility::Public => &[Observer::Fully],
             Visibility::SemiPrivate => &[Observer::Fully, Observer::Partially],
             Visibility::Private => &[Observer::Fully, Observer::Oblivious],
-            Visibility::QuasiPrivate => &[Observer::Fully, Observer::Partially, Observer::Oblivious],
+            Visibility::QuasiPrivate => {
+                &[Observer::Fully, Observer::Partially, Observer::Oblivious]
+            }
         }
     }
 
@@ -232,7 +237,11 @@ impl ActionType {
                 .ok_or_else(|| {
                     EventError::new(
                         EventErrorKind::ObservabilityNotAdmitted,
-                        format!("{} in {} action {name}", observer.frame_name(), self.epddl_name()),
+                        format!(
+                            "{} in {} action {name}",
+                            observer.frame_name(),
+                            self.epddl_name()
+                        ),
                     )
                 })
         };
@@ -270,7 +279,11 @@ impl fmt::Display for ActionType {
 }
 
 /// The edges of one way of observing, over `events` (the real ones and `nil`, if any).
-fn frame_edges(observer: Observer, events: &[EventId], nil: Option<EventId>) -> Vec<(EventId, EventId)> {
+fn frame_edges(
+    observer: Observer,
+    events: &[EventId],
+    nil: Option<EventId>,
+) -> Vec<(EventId, EventId)> {
     let mut edges = Vec::new();
     for &e in events {
         match observer {

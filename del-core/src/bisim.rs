@@ -286,7 +286,12 @@ mod tests {
         let small = b.build().unwrap();
 
         let mut b = ModelBuilder::new(v);
-        let ws = [b.add_world([]), b.add_world([p]), b.add_world([]), b.add_world([p])];
+        let ws = [
+            b.add_world([]),
+            b.add_world([p]),
+            b.add_world([]),
+            b.add_world([p]),
+        ];
         b.add_class(a, &ws);
         b.designate(ws[3]);
         b.designate(ws[1]);

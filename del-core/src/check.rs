@@ -21,8 +21,8 @@ impl KripkeModel {
     ///
     /// For a formula without dynamic modalities, O(|φ| · (|W| + Σ_a |R_a|)) time: K_a and
     /// Kw_a scan each successor list once, D_G merges the members' lists, and C_G is one
-    /// backward reachability over the union of the members' relations. [E, e]ψ builds the full
-    /// product M ⊗ E (O(|W|·|E|) worlds) and evaluates ψ there; [!ψ]φ restricts M to ψ.
+    /// backward reachability over the union of the members' relations. `[E, e]ψ` builds the full
+    /// product M ⊗ E (O(|W|·|E|) worlds) and evaluates ψ there; `[!ψ]φ` restricts M to ψ.
     ///
     /// # Errors
     ///
@@ -141,10 +141,12 @@ impl KripkeModel {
             }
             Formula::Everybody(g, f) => {
                 let s = self.eval(f);
-                self.members(g).iter().fold(WorldSet::full(n), |mut acc, &a| {
-                    acc.intersect_with(&self.box_of(a, &s));
-                    acc
-                })
+                self.members(g)
+                    .iter()
+                    .fold(WorldSet::full(n), |mut acc, &a| {
+                        acc.intersect_with(&self.box_of(a, &s));
+                        acc
+                    })
             }
             Formula::Distributed(g, f) => self.distributed_box(&self.members(g), &self.eval(f)),
             Formula::Common(g, f) => self.common_box(&self.members(g), &self.eval(f)),

@@ -45,7 +45,10 @@ impl KripkeModel {
         let vocab = &self.vocab;
         let mut out = String::from("digraph model {\n  rankdir=LR;\n  node [shape=ellipse];\n");
         for w in self.worlds() {
-            let atoms: Vec<String> = self.true_atoms(w).map(|p| vocab.atom_name(p).to_string()).collect();
+            let atoms: Vec<String> = self
+                .true_atoms(w)
+                .map(|p| vocab.atom_name(p).to_string())
+                .collect();
             let label = format!("{}\n{}", self.world_name(w), atoms.join(", "));
             let peripheries = if self.is_designated(w) { 2 } else { 1 };
             let _ = writeln!(
@@ -63,7 +66,10 @@ impl KripkeModel {
         for a in vocab.agents() {
             for (from, to) in self.relation(a).edges() {
                 if !(all_reflexive && from == to) {
-                    edges.entry((from, to)).or_default().push(vocab.agent_name(a));
+                    edges
+                        .entry((from, to))
+                        .or_default()
+                        .push(vocab.agent_name(a));
                 }
             }
         }
@@ -88,12 +94,24 @@ impl EventModel {
     #[must_use]
     pub fn to_dot(&self) -> String {
         let vocab = &self.vocab;
-        let mut out = format!("digraph {} {{\n  rankdir=LR;\n  node [shape=box];\n", quote(self.name()));
+        let mut out = format!(
+            "digraph {} {{\n  rankdir=LR;\n  node [shape=box];\n",
+            quote(self.name())
+        );
         for e in self.event_ids() {
             let event = self.event(e);
-            let mut label = format!("{}\npre: {}", event.name(), event.precondition().display(vocab));
+            let mut label = format!(
+                "{}\npre: {}",
+                event.name(),
+                event.precondition().display(vocab)
+            );
             for (p, post) in event.postconditions() {
-                let _ = write!(label, "\n{} := {}", vocab.atom_name(*p), post.display(vocab));
+                let _ = write!(
+                    label,
+                    "\n{} := {}",
+                    vocab.atom_name(*p),
+                    post.display(vocab)
+                );
             }
             let peripheries = if self.designated().contains(e) { 2 } else { 1 };
             let _ = writeln!(

@@ -8,8 +8,8 @@
 
 use crate::error::{EventError, EventErrorKind};
 use crate::formula::Formula;
-use crate::model::vocab_equal;
 use crate::ids::{AgentId, AtomId, EventId, FrameId};
+use crate::model::vocab_equal;
 use crate::sets::EventSet;
 use crate::vocab::Vocabulary;
 use crate::wellformed::check_formula;
@@ -176,7 +176,10 @@ impl EventModel {
     /// The event called `name`.
     #[must_use]
     pub fn event_by_name(&self, name: &str) -> Option<EventId> {
-        self.events.iter().position(|e| e.name == name).map(EventId::new)
+        self.events
+            .iter()
+            .position(|e| e.name == name)
+            .map(EventId::new)
     }
 
     /// The designated events E_d.
@@ -303,27 +306,43 @@ impl EventModelBuilder {
         let n = self.events.len();
         let name = &self.name;
         for (i, event) in self.events.iter().enumerate() {
-            if self.events[..i].iter().any(|other| other.name == event.name) {
+            if self.events[..i]
+                .iter()
+                .any(|other| other.name == event.name)
+            {
                 return Err(EventError::new(
                     EventErrorKind::DuplicateEvent,
                     format!("{} in action {name}", event.name),
                 ));
             }
             let context = |what: &str| format!("{what} of event {} in action {name}", event.name);
-            check_formula(&self.vocab, &event.precondition)
-                .map_err(|e| EventError::new(EventErrorKind::IllFormedFormula, format!("{}: {e}", context("precondition"))))?;
+            check_formula(&self.vocab, &event.precondition).map_err(|e| {
+                EventError::new(
+                    EventErrorKind::IllFormedFormula,
+                    format!("{}: {e}", context("precondition")),
+                )
+            })?;
             for (k, (atom, post)) in event.postconditions.iter().enumerate() {
                 if !self.vocab.has_atom(*atom) {
-                    return Err(EventError::new(EventErrorKind::UnknownAtom, context(&format!("postcondition {atom}"))));
+                    return Err(EventError::new(
+                        EventErrorKind::UnknownAtom,
+                        context(&format!("postcondition {atom}")),
+                    ));
                 }
-                if event.postconditions[..k].iter().any(|(other, _)| other == atom) {
+                if event.postconditions[..k]
+                    .iter()
+                    .any(|(other, _)| other == atom)
+                {
                     return Err(EventError::new(
                         EventErrorKind::DuplicatePostcondition,
                         context(&self.vocab.atom_name(*atom).to_string()),
                     ));
                 }
                 check_formula(&self.vocab, post).map_err(|e| {
-                    EventError::new(EventErrorKind::IllFormedFormula, format!("{}: {e}", context("postcondition")))
+                    EventError::new(
+                        EventErrorKind::IllFormedFormula,
+                        format!("{}: {e}", context("postcondition")),
+                    )
                 })?;
             }
         }
@@ -353,7 +372,10 @@ impl EventModelBuilder {
         for (agent, obs) in self.observability.into_iter().enumerate() {
             let agent_name = self.vocab.agent_name(AgentId::new(agent));
             let obs = obs.ok_or_else(|| {
-                EventError::new(EventErrorKind::MissingObservability, format!("{agent_name} in action {name}"))
+                EventError::new(
+                    EventErrorKind::MissingObservability,
+                    format!("{agent_name} in action {name}"),
+                )
             })?;
             let frame_ids: Vec<FrameId> = match &obs {
                 Observability::Fixed(q) => vec![*q],
@@ -362,7 +384,9 @@ impl EventModelBuilder {
                         check_formula(&self.vocab, cond).map_err(|e| {
                             EventError::new(
                                 EventErrorKind::IllFormedFormula,
-                                format!("observability condition of {agent_name} in action {name}: {e}"),
+                                format!(
+                                    "observability condition of {agent_name} in action {name}: {e}"
+                                ),
                             )
                         })?;
                     }
@@ -384,7 +408,10 @@ impl EventModelBuilder {
             ));
         }
         if self.designated.is_empty() {
-            return Err(EventError::new(EventErrorKind::NoDesignatedEvent, name.clone()));
+            return Err(EventError::new(
+                EventErrorKind::NoDesignatedEvent,
+                name.clone(),
+            ));
         }
         Ok(EventModel {
             designated: EventSet::from_ids(n, self.designated.iter().copied()),

@@ -74,7 +74,7 @@ pub enum Formula {
     /// D_G φ: φ is distributed knowledge in G (holds at every world all members consider
     /// possible together, through the intersection of their relations).
     Distributed(Group, Box<Formula>),
-    /// [E, e] φ: if the event `e` of `E` can happen, φ holds after it.
+    /// `[E, e] φ`: if the event `e` of `E` can happen, φ holds after it.
     After {
         /// The event model.
         action: Arc<EventModel>,
@@ -83,7 +83,7 @@ pub enum Formula {
         /// What holds after the event.
         body: Box<Formula>,
     },
-    /// [!ψ] φ: if ψ holds, φ holds after ψ is publicly announced.
+    /// `[!ψ] φ`: if ψ holds, φ holds after ψ is publicly announced.
     Announce(Box<Formula>, Box<Formula>),
 }
 
@@ -177,7 +177,7 @@ impl Formula {
         Formula::Distributed(group, Box::new(inner))
     }
 
-    /// [E, e] φ.
+    /// `[E, e] φ`.
     #[must_use]
     pub fn after(action: Arc<EventModel>, event: EventId, body: Formula) -> Self {
         Formula::After {
@@ -187,7 +187,7 @@ impl Formula {
         }
     }
 
-    /// [!ψ] φ.
+    /// `[!ψ] φ`.
     #[must_use]
     pub fn announce(announced: Formula, body: Formula) -> Self {
         Formula::Announce(Box::new(announced), Box::new(body))

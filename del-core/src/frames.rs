@@ -95,7 +95,10 @@ impl KripkeModel {
             props.reflexive &= succ.binary_search(&w).is_ok();
             for &v in succ {
                 props.symmetric &= rel.has_edge(v, w);
-                props.transitive &= rel.successors(v).iter().all(|u| succ.binary_search(u).is_ok());
+                props.transitive &= rel
+                    .successors(v)
+                    .iter()
+                    .all(|u| succ.binary_search(u).is_ok());
                 props.euclidean &= succ.iter().all(|&u| rel.has_edge(v, u));
             }
         }
@@ -121,13 +124,17 @@ impl KripkeModel {
     /// Whether every agent's relation is an equivalence over the whole model.
     #[must_use]
     pub fn is_s5(&self) -> bool {
-        self.vocab.agents().all(|a| self.frame_properties(a).is_s5())
+        self.vocab
+            .agents()
+            .all(|a| self.frame_properties(a).is_s5())
     }
 
     /// Whether every agent's relation is serial, transitive and euclidean over the whole model.
     #[must_use]
     pub fn is_kd45(&self) -> bool {
-        self.vocab.agents().all(|a| self.frame_properties(a).is_kd45())
+        self.vocab
+            .agents()
+            .all(|a| self.frame_properties(a).is_kd45())
     }
 
     /// Every (agent, world) pair, among the worlds reachable from the designated worlds, at
@@ -170,7 +177,10 @@ impl KripkeModel {
     /// # Errors
     ///
     /// As [`KripkeModel::extension`].
-    pub fn vacuous_knowledge(&self, formula: &Formula) -> Result<Vec<VacuousKnowledge>, CheckError> {
+    pub fn vacuous_knowledge(
+        &self,
+        formula: &Formula,
+    ) -> Result<Vec<VacuousKnowledge>, CheckError> {
         check_formula(&self.vocab, formula)?;
         let mut found = Vec::new();
         self.audit(formula, &self.designated, &mut found);
@@ -311,11 +321,17 @@ mod tests {
         assert!(!m.is_s5());
         assert_eq!(
             m.vacuity_audit(),
-            vec![EmptyRelation { agent: b, world: w0, designated: true }]
+            vec![EmptyRelation {
+                agent: b,
+                world: w0,
+                designated: true
+            }]
         );
         let kb_false = Formula::knows(b, Formula::False);
         assert!(m.satisfies(&kb_false).unwrap());
-        let found = m.vacuous_knowledge(&Formula::and([kb_false.clone(), Formula::True])).unwrap();
+        let found = m
+            .vacuous_knowledge(&Formula::and([kb_false.clone(), Formula::True]))
+            .unwrap();
         assert_eq!(found.len(), 1);
         assert_eq!(found[0].subformula, kb_false);
         assert_eq!(found[0].agents, vec![b]);
@@ -326,7 +342,10 @@ mod tests {
         assert_eq!(found.len(), 1);
         assert_eq!(found[0].worlds, vec![w0]);
         // Nothing vacuous about K_a ¬p failing.
-        assert!(m.vacuous_knowledge(&Formula::knows(a, Formula::atom(p))).unwrap().is_empty());
+        assert!(m
+            .vacuous_knowledge(&Formula::knows(a, Formula::atom(p)))
+            .unwrap()
+            .is_empty());
     }
 
     #[test]

@@ -41,16 +41,16 @@
 #![deny(missing_docs)]
 
 pub mod action_type;
-pub mod parse;
 pub mod bisim;
 mod check;
-pub mod error;
 mod dot;
+pub mod error;
 mod event;
-pub mod frames;
 mod formula;
+pub mod frames;
 mod ids;
 mod model;
+pub mod parse;
 pub mod puzzles;
 pub mod reference;
 mod sets;
@@ -59,19 +59,21 @@ mod update;
 mod vocab;
 mod wellformed;
 
-pub use bisim::{maximal_bisimulation, CanonicalState, Partition};
 pub use action_type::{ActionKind, ActionType, Observer, ObserverRule, Visibility};
+pub use bisim::{maximal_bisimulation, CanonicalState, Partition};
 pub use error::{
     CheckError, CheckErrorKind, EventError, EventErrorKind, ModelError, ModelErrorKind, ParseError,
     ParseErrorKind, VocabError, VocabErrorKind,
 };
 pub use event::{Event, EventModel, EventModelBuilder, Frame, Observability};
-pub use frames::{EmptyRelation, FrameProperties, VacuousKnowledge};
 pub use formula::{Formula, Group};
+pub use frames::{EmptyRelation, FrameProperties, VacuousKnowledge};
 pub use ids::{AgentId, AtomId, EventId, FrameId, WorldId};
 pub use model::{KripkeModel, ModelBuilder, Relation, Valuations};
 pub use sets::{DenseId, EventSet, IdSet, WorldSet};
-pub use table::{trace, AtomFamily, KnowledgeRow, KnowledgeTable, TraceError, TraceStep, Viewpoint};
+pub use table::{
+    trace, AtomFamily, KnowledgeRow, KnowledgeTable, TraceError, TraceStep, Viewpoint,
+};
 pub use update::{Applicability, ObservabilitySemantics, Outcome, Update, UpdateConfig};
 pub use vocab::{AtomName, Vocabulary};
 pub use wellformed::{check_formula, MAX_FORMULA_DEPTH};

@@ -29,7 +29,10 @@ impl Relation {
     ///
     /// Panics if an edge mentions a world `>= num_worlds`; [`ModelBuilder`] checks edges first.
     #[must_use]
-    pub fn from_edges(num_worlds: usize, edges: impl IntoIterator<Item = (WorldId, WorldId)>) -> Self {
+    pub fn from_edges(
+        num_worlds: usize,
+        edges: impl IntoIterator<Item = (WorldId, WorldId)>,
+    ) -> Self {
         let mut edges: Vec<(WorldId, WorldId)> = edges.into_iter().collect();
         edges.sort_unstable();
         edges.dedup();
@@ -203,7 +206,9 @@ impl KripkeModel {
         world_names: Option<Vec<String>>,
     ) -> Self {
         debug_assert_eq!(relations.len(), vocab.num_agents());
-        debug_assert!(relations.iter().all(|r| r.num_worlds() == designated.universe()));
+        debug_assert!(relations
+            .iter()
+            .all(|r| r.num_worlds() == designated.universe()));
         Self {
             vocab,
             valuations,
@@ -314,7 +319,10 @@ impl KripkeModel {
             ));
         }
         if designated.is_empty() {
-            return Err(ModelError::new(ModelErrorKind::NoDesignatedWorld, "with_designated"));
+            return Err(ModelError::new(
+                ModelErrorKind::NoDesignatedWorld,
+                "with_designated",
+            ));
         }
         let mut model = self.clone();
         model.designated = designated;
@@ -393,12 +401,20 @@ impl KripkeModel {
                 .filter(|(_, old)| self.designated.contains(**old))
                 .map(|(new, _)| WorldId::new(new)),
         );
-        let world_names = self
-            .world_names
-            .as_ref()
-            .map(|names| old_of_new.iter().map(|old| names[old.index()].clone()).collect());
+        let world_names = self.world_names.as_ref().map(|names| {
+            old_of_new
+                .iter()
+                .map(|old| names[old.index()].clone())
+                .collect()
+        });
         (
-            KripkeModel::from_parts(self.vocab.clone(), valuations, relations, designated, world_names),
+            KripkeModel::from_parts(
+                self.vocab.clone(),
+                valuations,
+                relations,
+                designated,
+                world_names,
+            ),
             old_of_new,
         )
     }
@@ -475,7 +491,10 @@ impl ModelBuilder {
             if self.vocab.has_atom(p) {
                 bits[p.index() / 64] |= 1 << (p.index() % 64);
             } else {
-                self.fail(ModelErrorKind::UnknownAtom, format!("{p} in world {}", self.num_worlds));
+                self.fail(
+                    ModelErrorKind::UnknownAtom,
+                    format!("{p} in world {}", self.num_worlds),
+                );
             }
         }
         self.valuations.push(&bits);
@@ -520,7 +539,11 @@ impl ModelBuilder {
     }
 
     /// Adds edges to the relation of `agent`.
-    pub fn add_edges(&mut self, agent: AgentId, edges: impl IntoIterator<Item = (WorldId, WorldId)>) {
+    pub fn add_edges(
+        &mut self,
+        agent: AgentId,
+        edges: impl IntoIterator<Item = (WorldId, WorldId)>,
+    ) {
         for (from, to) in edges {
             self.add_edge(agent, from, to);
         }
@@ -547,7 +570,12 @@ impl ModelBuilder {
     ///
     /// [`ModelErrorKind::UnknownAgent`] or [`ModelErrorKind::DanglingWorld`] naming the
     /// culprit.
-    pub fn add_edge_by_name(&mut self, agent: &str, from: &str, to: &str) -> Result<(), ModelError> {
+    pub fn add_edge_by_name(
+        &mut self,
+        agent: &str,
+        from: &str,
+        to: &str,
+    ) -> Result<(), ModelError> {
         let a = self
             .vocab
             .agent(agent)
@@ -579,7 +607,10 @@ impl ModelBuilder {
         }
         let n = self.num_worlds;
         if n == 0 {
-            return Err(ModelError::new(ModelErrorKind::NoWorld, "ModelBuilder::build"));
+            return Err(ModelError::new(
+                ModelErrorKind::NoWorld,
+                "ModelBuilder::build",
+            ));
         }
         let name_of = |w: WorldId| -> String {
             self.names
@@ -588,7 +619,8 @@ impl ModelBuilder {
                 .unwrap_or_else(|| w.to_string())
         };
         for (agent, edges) in self.edges.iter().enumerate() {
-            if let Some(&(from, to)) = edges.iter().find(|(f, t)| f.index() >= n || t.index() >= n) {
+            if let Some(&(from, to)) = edges.iter().find(|(f, t)| f.index() >= n || t.index() >= n)
+            {
                 let bad = if from.index() >= n { from } else { to };
                 return Err(ModelError::new(
                     ModelErrorKind::DanglingWorld,
@@ -608,7 +640,10 @@ impl ModelBuilder {
             ));
         }
         if self.designated.is_empty() {
-            return Err(ModelError::new(ModelErrorKind::NoDesignatedWorld, "ModelBuilder::build"));
+            return Err(ModelError::new(
+                ModelErrorKind::NoDesignatedWorld,
+                "ModelBuilder::build",
+            ));
         }
         let relations = self
             .edges
@@ -658,7 +693,10 @@ mod tests {
 
         let mut b = ModelBuilder::new(vocab());
         b.add_world([]);
-        assert_eq!(b.build().unwrap_err().kind(), &ModelErrorKind::NoDesignatedWorld);
+        assert_eq!(
+            b.build().unwrap_err().kind(),
+            &ModelErrorKind::NoDesignatedWorld
+        );
 
         let mut b = ModelBuilder::new(vocab());
         let w = b.add_world([]);
@@ -689,7 +727,10 @@ mod tests {
                 (WorldId::new(0), WorldId::new(2)),
             ],
         );
-        assert_eq!(r.successors(WorldId::new(0)), &[WorldId::new(1), WorldId::new(2)]);
+        assert_eq!(
+            r.successors(WorldId::new(0)),
+            &[WorldId::new(1), WorldId::new(2)]
+        );
         assert!(r.successors(WorldId::new(1)).is_empty());
         assert_eq!(r.num_edges(), 3);
         assert!(r.has_edge(WorldId::new(2), WorldId::new(0)));

@@ -56,7 +56,10 @@ impl<'a> ParseContext<'a> {
     /// A context with no event models.
     #[must_use]
     pub fn new(vocab: &'a Vocabulary) -> Self {
-        Self { vocab, actions: &[] }
+        Self {
+            vocab,
+            actions: &[],
+        }
     }
 
     /// The same context with event models for `[action:event]`.
@@ -82,7 +85,9 @@ impl<'a> ParseContext<'a> {
         };
         let formula = parser.formula()?;
         match parser.peek() {
-            Token { kind: Kind::End, .. } => Ok(formula),
+            Token {
+                kind: Kind::End, ..
+            } => Ok(formula),
             tok => Err(parser.unexpected(tok, "the end of the formula")),
         }
     }
@@ -272,7 +277,12 @@ impl Parser<'_> {
         self.depth += 1;
         if self.depth > MAX_PARSE_DEPTH {
             let tok = self.peek();
-            return Err(ParseError::new(ParseErrorKind::TooDeep, tok.pos, tok.text, ""));
+            return Err(ParseError::new(
+                ParseErrorKind::TooDeep,
+                tok.pos,
+                tok.text,
+                "",
+            ));
         }
         Ok(())
     }
@@ -420,7 +430,12 @@ impl Parser<'_> {
             return Ok(Group::All);
         }
         if *self.peek_kind(0) == Kind::RBrace {
-            return Err(ParseError::new(ParseErrorKind::EmptyGroup, open.pos, "{}", "an agent"));
+            return Err(ParseError::new(
+                ParseErrorKind::EmptyGroup,
+                open.pos,
+                "{}",
+                "an agent",
+            ));
         }
         let mut agents = vec![self.agent()?];
         while *self.peek_kind(0) == Kind::Comma {
@@ -461,7 +476,12 @@ impl Parser<'_> {
                 } else {
                     format!("{predicate}({})", args.join(", "))
                 };
-                Err(ParseError::new(ParseErrorKind::UnknownAtom, tok.pos, shown, ""))
+                Err(ParseError::new(
+                    ParseErrorKind::UnknownAtom,
+                    tok.pos,
+                    shown,
+                    "",
+                ))
             }
         }
     }
@@ -486,7 +506,12 @@ impl Parser<'_> {
             .find(|a| a.name() == action_name)
             .cloned()
             .ok_or_else(|| {
-                ParseError::new(ParseErrorKind::UnknownEventModel, action_tok.pos, action_name.clone(), "")
+                ParseError::new(
+                    ParseErrorKind::UnknownEventModel,
+                    action_tok.pos,
+                    action_name.clone(),
+                    "",
+                )
             })?;
         self.expect(&Kind::Colon, "`:`")?;
         let event_tok = self.name("an event name")?;
@@ -594,7 +619,11 @@ fn write_formula(
             write_formula(f, vocab, inner, UNARY)
         }
         Formula::And(parts) | Formula::Or(parts) if parts.is_empty() => {
-            f.write_str(if matches!(formula, Formula::And(_)) { "true" } else { "false" })
+            f.write_str(if matches!(formula, Formula::And(_)) {
+                "true"
+            } else {
+                "false"
+            })
         }
         Formula::And(parts) | Formula::Or(parts) if parts.len() == 1 => {
             write_formula(f, vocab, &parts[0], min_level)
@@ -622,12 +651,18 @@ fn write_formula(
             f.write_str(")")
         }
         Formula::Knows(a, inner) | Formula::KnowsWhether(a, inner) => {
-            f.write_str(if matches!(formula, Formula::Knows(..)) { "K " } else { "Kw " })?;
+            f.write_str(if matches!(formula, Formula::Knows(..)) {
+                "K "
+            } else {
+                "Kw "
+            })?;
             write_agent(f, vocab, *a)?;
             f.write_str(" ")?;
             write_formula(f, vocab, inner, UNARY)
         }
-        Formula::Everybody(g, inner) | Formula::Common(g, inner) | Formula::Distributed(g, inner) => {
+        Formula::Everybody(g, inner)
+        | Formula::Common(g, inner)
+        | Formula::Distributed(g, inner) => {
             f.write_str(match formula {
                 Formula::Everybody(..) => "E",
                 Formula::Common(..) => "C",
@@ -755,10 +790,19 @@ mod tests {
     fn deep_nesting_is_an_error_not_a_crash() {
         let v = vocab();
         let text = format!("{}p{}", "(".repeat(100_000), ")".repeat(100_000));
-        assert_eq!(parse_formula(&text, &v).unwrap_err().kind(), &ParseErrorKind::TooDeep);
+        assert_eq!(
+            parse_formula(&text, &v).unwrap_err().kind(),
+            &ParseErrorKind::TooDeep
+        );
         let text = format!("{}p", "!".repeat(100_000));
-        assert_eq!(parse_formula(&text, &v).unwrap_err().kind(), &ParseErrorKind::TooDeep);
+        assert_eq!(
+            parse_formula(&text, &v).unwrap_err().kind(),
+            &ParseErrorKind::TooDeep
+        );
         let text = format!("p{}", " -> p".repeat(100_000));
-        assert_eq!(parse_formula(&text, &v).unwrap_err().kind(), &ParseErrorKind::TooDeep);
+        assert_eq!(
+            parse_formula(&text, &v).unwrap_err().kind(),
+            &ParseErrorKind::TooDeep
+        );
     }
 }

@@ -30,13 +30,24 @@ impl MuddyChildren {
     #[must_use]
     pub fn new(n: usize, actual: &[bool]) -> Self {
         assert_eq!(actual.len(), n, "one entry of `actual` per child");
-        assert!(n <= 20, "muddy children beyond 20 children is not a fixture");
+        assert!(
+            n <= 20,
+            "muddy children beyond 20 children is not a fixture"
+        );
         let mut vocab = Vocabulary::new();
         let children: Vec<AgentId> = (0..n)
-            .map(|i| vocab.add_agent(&format!("c{i}")).expect("child names are identifiers"))
+            .map(|i| {
+                vocab
+                    .add_agent(&format!("c{i}"))
+                    .expect("child names are identifiers")
+            })
             .collect();
         let muddy: Vec<AtomId> = (0..n)
-            .map(|i| vocab.add_atom("muddy", &[&format!("c{i}")]).expect("atom names are identifiers"))
+            .map(|i| {
+                vocab
+                    .add_atom("muddy", &[&format!("c{i}")])
+                    .expect("atom names are identifiers")
+            })
             .collect();
         let mut builder = ModelBuilder::new(Arc::new(vocab));
         for w in 0..1usize << n {
@@ -52,7 +63,9 @@ impl MuddyChildren {
         let actual_world = (0..n).filter(|&i| actual[i]).map(|i| 1usize << i).sum();
         builder.designate(WorldId::new(actual_world));
         Self {
-            model: builder.build().expect("the muddy children model is well formed"),
+            model: builder
+                .build()
+                .expect("the muddy children model is well formed"),
             children,
             muddy,
         }

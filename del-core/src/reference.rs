@@ -86,7 +86,8 @@ fn sat(m: &KripkeModel, w: WorldId, formula: &Formula) -> bool {
             if !sat(m, w, announced) {
                 return true;
             }
-            let keep = WorldSet::from_ids(m.num_worlds(), m.worlds().filter(|&v| sat(m, v, announced)));
+            let keep =
+                WorldSet::from_ids(m.num_worlds(), m.worlds().filter(|&v| sat(m, v, announced)));
             let (restricted, old_of_new) = m.restrict_allowing_empty(&keep);
             let new = old_of_new
                 .iter()

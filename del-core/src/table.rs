@@ -29,7 +29,12 @@ impl AtomFamily {
     /// parenthesis where one belongs.
     pub fn parse(text: &str) -> Result<Self, ParseError> {
         let bad = |column: usize, found: &str, expected: &str| {
-            ParseError::new(ParseErrorKind::UnexpectedToken, (1, column), found, expected)
+            ParseError::new(
+                ParseErrorKind::UnexpectedToken,
+                (1, column),
+                found,
+                expected,
+            )
         };
         let (predicate, rest) = match text.split_once('(') {
             None => (text.trim(), None),
@@ -41,10 +46,14 @@ impl AtomFamily {
         let mut pattern = Vec::new();
         if let Some(rest) = rest {
             let column = text.len() - rest.len() + 1;
-            let inner = rest
-                .trim_end()
-                .strip_suffix(')')
-                .ok_or_else(|| ParseError::new(ParseErrorKind::UnexpectedEnd, (1, text.len() + 1), "", "`)`"))?;
+            let inner = rest.trim_end().strip_suffix(')').ok_or_else(|| {
+                ParseError::new(
+                    ParseErrorKind::UnexpectedEnd,
+                    (1, text.len() + 1),
+                    "",
+                    "`)`",
+                )
+            })?;
             for arg in inner.split(',') {
                 match arg.trim() {
                     "?" => pattern.push(None),
@@ -76,7 +85,11 @@ impl fmt::Display for AtomFamily {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.predicate)?;
         if !self.pattern.is_empty() {
-            let args: Vec<&str> = self.pattern.iter().map(|a| a.as_deref().unwrap_or("?")).collect();
+            let args: Vec<&str> = self
+                .pattern
+                .iter()
+                .map(|a| a.as_deref().unwrap_or("?"))
+                .collect();
             write!(f, "({})", args.join(", "))?;
         }
         Ok(())
@@ -256,12 +269,22 @@ impl fmt::Display for KnowledgeTable {
             .chain(self.headers.iter().cloned())
             .collect()];
         for row in &self.rows {
-            let mut line = vec![row.after.clone(), row.worlds.to_string(), row.designated.to_string()];
+            let mut line = vec![
+                row.after.clone(),
+                row.worlds.to_string(),
+                row.designated.to_string(),
+            ];
             line.extend(row.values.iter().map(|v| format_values(v)));
             cells.push(line);
         }
         let widths: Vec<usize> = (0..cells[0].len())
-            .map(|c| cells.iter().map(|line| line[c].chars().count()).max().unwrap_or(0))
+            .map(|c| {
+                cells
+                    .iter()
+                    .map(|line| line[c].chars().count())
+                    .max()
+                    .unwrap_or(0)
+            })
             .collect();
         for line in &cells {
             let mut text = String::new();
@@ -340,7 +363,10 @@ pub fn trace(
         let current = states.last().unwrap_or(initial);
         let update = current
             .update(step.action)
-            .map_err(|source| TraceError::Update { step: number, source })?
+            .map_err(|source| TraceError::Update {
+                step: number,
+                source,
+            })?
             .ok_or_else(|| TraceError::NotApplicable {
                 step: number,
                 action: step.action.name().to_owned(),
@@ -362,7 +388,10 @@ pub fn trace(
                         action: step.action.name().to_owned(),
                         event: event_name.clone(),
                     })?;
-                (format!("{} → {event_name}", step.action.name()), outcome.model)
+                (
+                    format!("{} → {event_name}", step.action.name()),
+                    outcome.model,
+                )
             }
         };
         table.push(label, &next);
@@ -378,7 +407,10 @@ mod tests {
     #[test]
     fn family_syntax() {
         assert_eq!(AtomFamily::parse("open(?)").unwrap().to_string(), "open(?)");
-        assert_eq!(AtomFamily::parse("covers(?, t1)").unwrap().to_string(), "covers(?, t1)");
+        assert_eq!(
+            AtomFamily::parse("covers(?, t1)").unwrap().to_string(),
+            "covers(?, t1)"
+        );
         assert!(AtomFamily::parse("open(?").is_err());
         assert!(AtomFamily::parse("open(t 1)").is_err());
         assert_eq!(format_values(&[]), "∅");

@@ -225,7 +225,7 @@ impl KripkeModel {
     }
 }
 
-/// The full product M ⊗ E over every pair (w, e) with M, w ⊨ pre(e), as [E, e]φ needs it.
+/// The full product M ⊗ E over every pair (w, e) with M, w ⊨ pre(e), as `[E, e]φ` needs it.
 /// Conditional observability is resolved per world; its designated set is empty.
 pub(crate) fn full_product(model: &KripkeModel, action: &EventModel) -> Update {
     let pre: Vec<WorldSet> = action
@@ -375,7 +375,13 @@ fn build_product(
     }
     let designated = WorldSet::empty(origin.len());
     Update {
-        model: KripkeModel::from_parts(model.vocab.clone(), valuations, relations, designated, None),
+        model: KripkeModel::from_parts(
+            model.vocab.clone(),
+            valuations,
+            relations,
+            designated,
+            None,
+        ),
         origin,
     }
 }

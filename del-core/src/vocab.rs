@@ -292,8 +292,14 @@ mod tests {
         assert!(!is_identifier("a b"));
         assert!(!is_identifier(""));
         let mut v = Vocabulary::new();
-        assert_eq!(v.add_atom("true", &[]).unwrap_err().kind(), &VocabErrorKind::ReservedWord);
-        assert_eq!(v.add_atom("open", &["t 2"]).unwrap_err().kind(), &VocabErrorKind::InvalidName);
+        assert_eq!(
+            v.add_atom("true", &[]).unwrap_err().kind(),
+            &VocabErrorKind::ReservedWord
+        );
+        assert_eq!(
+            v.add_atom("open", &["t 2"]).unwrap_err().kind(),
+            &VocabErrorKind::InvalidName
+        );
     }
 
     #[test]

@@ -58,9 +58,10 @@ pub fn check_formula(vocab: &Vocabulary, formula: &Formula) -> Result<(), CheckE
 
 fn check_group(vocab: &Vocabulary, group: &Group) -> Result<(), CheckError> {
     match group {
-        Group::All if vocab.num_agents() == 0 => {
-            Err(CheckError::new(CheckErrorKind::EmptyGroup, "{*} with no agents"))
-        }
+        Group::All if vocab.num_agents() == 0 => Err(CheckError::new(
+            CheckErrorKind::EmptyGroup,
+            "{*} with no agents",
+        )),
         Group::All => Ok(()),
         Group::Agents(list) if list.is_empty() => {
             Err(CheckError::new(CheckErrorKind::EmptyGroup, "{}"))

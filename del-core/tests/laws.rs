@@ -29,13 +29,20 @@ fn arb_model(max_worlds: usize) -> impl Strategy<Value = KripkeModel> {
             prop::collection::vec(prop::collection::vec((0..n, 0..n), 0..3 * n), AGENTS),
             prop::collection::vec(any::<bool>(), n),
         )
-            .prop_map(move |(vals, edges, designated)| build(n, &vals, |b| {
-                for (a, list) in edges.iter().enumerate() {
-                    for &(x, y) in list {
-                        b.add_edge(AgentId::new(a), WorldId::new(x), WorldId::new(y));
-                    }
-                }
-            }, &designated))
+            .prop_map(move |(vals, edges, designated)| {
+                build(
+                    n,
+                    &vals,
+                    |b| {
+                        for (a, list) in edges.iter().enumerate() {
+                            for &(x, y) in list {
+                                b.add_edge(AgentId::new(a), WorldId::new(x), WorldId::new(y));
+                            }
+                        }
+                    },
+                    &designated,
+                )
+            })
     })
 }
 
@@ -47,17 +54,28 @@ fn arb_s5_model(max_worlds: usize) -> impl Strategy<Value = KripkeModel> {
             prop::collection::vec(prop::collection::vec(0..4usize, n), AGENTS),
             prop::collection::vec(any::<bool>(), n),
         )
-            .prop_map(move |(vals, labels, designated)| build(n, &vals, |b| {
-                for (a, label) in labels.iter().enumerate() {
-                    for x in 0..n {
-                        for y in 0..n {
-                            if label[x] == label[y] {
-                                b.add_edge(AgentId::new(a), WorldId::new(x), WorldId::new(y));
+            .prop_map(move |(vals, labels, designated)| {
+                build(
+                    n,
+                    &vals,
+                    |b| {
+                        for (a, label) in labels.iter().enumerate() {
+                            for x in 0..n {
+                                for y in 0..n {
+                                    if label[x] == label[y] {
+                                        b.add_edge(
+                                            AgentId::new(a),
+                                            WorldId::new(x),
+                                            WorldId::new(y),
+                                        );
+                                    }
+                                }
                             }
                         }
-                    }
-                }
-            }, &designated))
+                    },
+                    &designated,
+                )
+            })
     })
 }
 
@@ -88,7 +106,8 @@ fn build(
 fn arb_group() -> impl Strategy<Value = Group> {
     prop_oneof![
         Just(Group::All),
-        prop::collection::vec(0..AGENTS, 1..=AGENTS).prop_map(|v| Group::of(v.into_iter().map(AgentId::new))),
+        prop::collection::vec(0..AGENTS, 1..=AGENTS)
+            .prop_map(|v| Group::of(v.into_iter().map(AgentId::new))),
     ]
 }
 
@@ -120,7 +139,9 @@ fn arb_formula() -> impl Strategy<Value = Formula> {
             (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::announce(a, b)),
             (inner.clone(), inner.clone(), any::<bool>()).prop_map(|(announced, body, pos)| {
                 let action = Arc::new(public_announcement("ann", vocab(), announced).unwrap());
-                let event = action.event_by_name(if pos { "pos" } else { "neg" }).unwrap();
+                let event = action
+                    .event_by_name(if pos { "pos" } else { "neg" })
+                    .unwrap();
                 Formula::after(action, event, body)
             }),
         ]
@@ -135,7 +156,11 @@ fn arb_semi_private(kind: ActionKind) -> impl Strategy<Value = EventModel> {
             .iter()
             .enumerate()
             .map(|(a, &f)| {
-                let o = if f { Observer::Fully } else { Observer::Partially };
+                let o = if f {
+                    Observer::Fully
+                } else {
+                    Observer::Partially
+                };
                 (AgentId::new(a), o.into())
             })
             .collect();

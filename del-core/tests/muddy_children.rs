@@ -8,9 +8,16 @@ use del_core::{Formula, KripkeModel};
 
 /// Announces `formula` publicly; `None` if it is false at the actual world.
 fn announce(model: &KripkeModel, formula: &Formula, round: usize) -> Option<KripkeModel> {
-    let action = public_announcement(&format!("round{round}"), model.vocab().clone(), formula.clone())
-        .expect("announcements are well formed");
-    model.update(&action).expect("same vocabulary").map(|u| u.model)
+    let action = public_announcement(
+        &format!("round{round}"),
+        model.vocab().clone(),
+        formula.clone(),
+    )
+    .expect("announcements are well formed");
+    model
+        .update(&action)
+        .expect("same vocabulary")
+        .map(|u| u.model)
 }
 
 fn check(n: usize, m: usize) {
@@ -18,7 +25,11 @@ fn check(n: usize, m: usize) {
     let puzzle = MuddyChildren::new(n, &actual);
     let mut model = announce(&puzzle.model, &puzzle.at_least_one_muddy(), 0)
         .expect("the father's announcement is true when someone is muddy");
-    assert_eq!(model.num_worlds(), (1 << n) - 1, "n={n}: the clean world is gone");
+    assert_eq!(
+        model.num_worlds(),
+        (1 << n) - 1,
+        "n={n}: the clean world is gone"
+    );
     let nobody = puzzle.nobody_knows();
     let mut rounds = 0;
     while model.satisfies(&nobody).unwrap() {
@@ -26,10 +37,18 @@ fn check(n: usize, m: usize) {
         model = announce(&model, &nobody, rounds).expect("a true formula can be announced");
         assert!(rounds <= n, "n={n} m={m}: the children never learn");
     }
-    assert_eq!(rounds, m - 1, "n={n} m={m}: truthful announcements of ignorance");
+    assert_eq!(
+        rounds,
+        m - 1,
+        "n={n} m={m}: truthful announcements of ignorance"
+    );
     for i in 0..n {
         let knows_muddy = Formula::knows(puzzle.children[i], Formula::atom(puzzle.muddy[i]));
-        assert_eq!(model.satisfies(&knows_muddy).unwrap(), i < m, "n={n} m={m} child {i}");
+        assert_eq!(
+            model.satisfies(&knows_muddy).unwrap(),
+            i < m,
+            "n={n} m={m} child {i}"
+        );
     }
     assert!(model.is_s5(), "public announcements keep the model S5");
 
@@ -43,7 +62,10 @@ fn check(n: usize, m: usize) {
         nested = Formula::and([nobody.clone(), Formula::announce(nobody.clone(), nested)]);
     }
     let whole = Formula::announce(puzzle.at_least_one_muddy(), nested);
-    assert!(puzzle.model.satisfies(&whole).unwrap(), "n={n} m={m}: nested announcements");
+    assert!(
+        puzzle.model.satisfies(&whole).unwrap(),
+        "n={n} m={m}: nested announcements"
+    );
 }
 
 macro_rules! muddy_tests {

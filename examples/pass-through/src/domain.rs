@@ -6,8 +6,8 @@
 //! the reference its grounding is compared with, and what the Tables 2 and 3 trace runs on.
 
 use del_core::{
-    ActionKind, ActionType, AgentId, AtomId, Event, EventModel, Formula, KripkeModel,
-    ModelBuilder, Observer, ObserverRule, Visibility, Vocabulary,
+    ActionKind, ActionType, AgentId, AtomId, Event, EventModel, Formula, KripkeModel, ModelBuilder,
+    Observer, ObserverRule, Visibility, Vocabulary,
 };
 use std::sync::Arc;
 
@@ -56,9 +56,16 @@ impl PassThrough {
             open: BAYS.iter().map(|t| add(&mut vocab, "open", &[t])).collect(),
             covers: AGENTS
                 .iter()
-                .map(|i| BAYS.iter().map(|t| add(&mut vocab, "covers", &[i, t])).collect())
+                .map(|i| {
+                    BAYS.iter()
+                        .map(|t| add(&mut vocab, "covers", &[i, t]))
+                        .collect()
+                })
                 .collect(),
-            hauls: AGENTS.iter().map(|i| add(&mut vocab, "hauls", &[i])).collect(),
+            hauls: AGENTS
+                .iter()
+                .map(|i| add(&mut vocab, "hauls", &[i]))
+                .collect(),
             delivered: add(&mut vocab, "delivered", &[]),
         };
         let vocab = Arc::new(vocab);
@@ -118,16 +125,25 @@ impl PassThrough {
     /// The goal: `delivered`.
     #[must_use]
     pub fn goal(&self) -> Formula {
-        Formula::atom(self.vocab.atom("delivered", &[]).expect("the domain has delivered"))
+        Formula::atom(
+            self.vocab
+                .atom("delivered", &[])
+                .expect("the domain has delivered"),
+        )
     }
 }
 
 fn add(vocab: &mut Vocabulary, predicate: &str, args: &[&str]) -> AtomId {
-    vocab.add_atom(predicate, args).expect("domain names are identifiers")
+    vocab
+        .add_atom(predicate, args)
+        .expect("domain names are identifiers")
 }
 
 fn name(action: &str, args: &[&str]) -> String {
-    std::iter::once(action).chain(args.iter().copied()).collect::<Vec<_>>().join("_")
+    std::iter::once(action)
+        .chain(args.iter().copied())
+        .collect::<Vec<_>>()
+        .join("_")
 }
 
 /// Everyone in `full` observes fully; the others as `others`.
@@ -136,13 +152,23 @@ fn observers(agents: &[AgentId], full: &[usize], others: Observer) -> Vec<(Agent
         .iter()
         .enumerate()
         .map(|(k, &a)| {
-            let observer = if full.contains(&k) { Observer::Fully } else { others };
+            let observer = if full.contains(&k) {
+                Observer::Fully
+            } else {
+                others
+            };
             (a, observer.into())
         })
         .collect()
 }
 
-fn survey(vocab: &Arc<Vocabulary>, agents: &[AgentId], atoms: &Atoms, i: usize, t: usize) -> EventModel {
+fn survey(
+    vocab: &Arc<Vocabulary>,
+    agents: &[AgentId],
+    atoms: &Atoms,
+    i: usize,
+    t: usize,
+) -> EventModel {
     let open = Formula::atom(atoms.open[t]);
     let guard = Formula::and([
         Formula::atom(atoms.covers[i][t]),
@@ -192,7 +218,13 @@ fn share(
         .expect("share is a well-formed announcement")
 }
 
-fn cross(vocab: &Arc<Vocabulary>, agents: &[AgentId], atoms: &Atoms, i: usize, t: usize) -> EventModel {
+fn cross(
+    vocab: &Arc<Vocabulary>,
+    agents: &[AgentId],
+    atoms: &Atoms,
+    i: usize,
+    t: usize,
+) -> EventModel {
     let pre = Formula::and([
         Formula::atom(atoms.hauls[i]),
         Formula::knows(agents[i], Formula::atom(atoms.open[t])),
@@ -201,7 +233,11 @@ fn cross(vocab: &Arc<Vocabulary>, agents: &[AgentId], atoms: &Atoms, i: usize, t
         .build(
             &name("cross", &[AGENTS[i], BAYS[t]]),
             vocab.clone(),
-            vec![Event::new("e-cross", pre, vec![(atoms.delivered, Formula::True)])],
+            vec![Event::new(
+                "e-cross",
+                pre,
+                vec![(atoms.delivered, Formula::True)],
+            )],
             &observers(agents, &[0, 1, 2], Observer::Fully),
             None,
         )

@@ -41,7 +41,11 @@ pub fn knowledge_table(
     steps: &[(&str, Option<&str>)],
 ) -> Result<KnowledgeTable, TableError> {
     let vocab = domain.vocab();
-    let agent = |n: &str| vocab.agent(n).ok_or_else(|| TableError::Unknown(n.to_owned()));
+    let agent = |n: &str| {
+        vocab
+            .agent(n)
+            .ok_or_else(|| TableError::Unknown(n.to_owned()))
+    };
     let (west, east, carrier) = (agent("west")?, agent("east")?, agent("carrier")?);
     let mut resolved = Vec::with_capacity(steps.len());
     for (action_name, event_name) in steps {

@@ -12,16 +12,31 @@ fn rows(table: &del_core::KnowledgeTable) -> Vec<(String, usize, usize, Vec<Stri
                 r.after.clone(),
                 r.worlds,
                 r.designated,
-                r.values.iter().map(|v| del_core::table::format_values(v)).collect(),
+                r.values
+                    .iter()
+                    .map(|v| del_core::table::format_values(v))
+                    .collect(),
             )
         })
         .collect()
 }
 
-fn expect(after: &str, w: usize, wd: usize, cols: [&str; 4]) -> (String, usize, usize, Vec<String>) {
-    (after.to_owned(), w, wd, cols.iter().map(|c| (*c).to_owned()).collect())
+fn expect(
+    after: &str,
+    w: usize,
+    wd: usize,
+    cols: [&str; 4],
+) -> (String, usize, usize, Vec<String>) {
+    (
+        after.to_owned(),
+        w,
+        wd,
+        cols.iter().map(|c| (*c).to_owned()).collect(),
+    )
 }
 
+// The rows are laid out as the report prints them.
+#[rustfmt::skip]
 #[test]
 fn table_2_is_reproduced_exactly() {
     let table = table_2().unwrap();
@@ -40,6 +55,7 @@ fn table_2_is_reproduced_exactly() {
     );
 }
 
+#[rustfmt::skip]
 #[test]
 fn table_3_is_reproduced_exactly() {
     let table = table_3().unwrap();
