@@ -547,9 +547,9 @@ pub struct Problem {
 #[derive(Clone, Debug, PartialEq)]
 pub enum EpddlFile {
     /// `(define (domain …) …)`
-    Domain(Domain),
+    Domain(Box<Domain>),
     /// `(define (problem …) …)`
-    Problem(Problem),
+    Problem(Box<Problem>),
     /// `(define (action-type-library …) …)`
-    Library(Library),
+    Library(Box<Library>),
 }

@@ -36,6 +36,8 @@ pub enum DiagnosticKind {
     UnexpectedEof,
     /// A `)` with no matching `(`, or text after the end of the definition.
     TrailingInput,
+    /// Formulas or lists nested deeper than the parser allows (see [`MAX_NESTING`](super::MAX_NESTING)).
+    NestingTooDeep,
     /// A modality name other than `C.`, `Kw.` or `D.`.
     UnknownModality,
     /// A requirement keyword that EPDDL does not define.

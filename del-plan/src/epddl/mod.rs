@@ -33,7 +33,7 @@ mod task;
 mod typecheck;
 
 pub use diagnostics::{has_errors, Diagnostic, DiagnosticKind, DisplayDiagnostic, Severity};
-pub use parser::{parse_domain, parse_file, parse_library, parse_problem};
+pub use parser::{parse_domain, parse_file, parse_library, parse_problem, MAX_NESTING};
 pub use source::{FileId, Location, Source, SourceMap, Span};
 pub use task::{load_task, LoadedTask, Task};
 pub use typecheck::{

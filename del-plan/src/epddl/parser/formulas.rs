@@ -114,6 +114,13 @@ impl<'a> Parser<'a> {
         &mut self,
         element: &mut impl FnMut(&mut Self) -> PResult<T>,
     ) -> PResult<List<T>> {
+        self.nested(|p| p.parse_list_body_unguarded(element))
+    }
+
+    fn parse_list_body_unguarded<T>(
+        &mut self,
+        element: &mut impl FnMut(&mut Self) -> PResult<T>,
+    ) -> PResult<List<T>> {
         if self.at_keyword(":and") {
             let span = self.bump().span;
             let mut lists = Vec::new();
@@ -188,6 +195,13 @@ impl<'a> Parser<'a> {
 
     /// The inside of a formula after its `(`, up to and including its `)`.
     pub(crate) fn parse_formula_body(
+        &mut self,
+        open: crate::epddl::source::Span,
+    ) -> PResult<Formula> {
+        self.nested(|p| p.parse_formula_body_unguarded(open))
+    }
+
+    fn parse_formula_body_unguarded(
         &mut self,
         open: crate::epddl::source::Span,
     ) -> PResult<Formula> {

@@ -63,9 +63,16 @@ impl FileKind {
     }
 }
 
+/// How deeply formulas and lists may nest. Deeper input is rejected with
+/// [`DiagnosticKind::NestingTooDeep`] instead of risking a stack overflow in the recursive
+/// parser and checker.
+pub const MAX_NESTING: usize = 200;
+
 pub(crate) struct Parser<'a> {
     tokens: Vec<Token<'a>>,
     pos: usize,
+    /// Current nesting of formulas and lists.
+    depth: usize,
     diagnostics: Vec<Diagnostic>,
     /// The declaration being parsed, for messages: "event `e-open`".
     context: Option<String>,
@@ -77,9 +84,26 @@ impl<'a> Parser<'a> {
         Parser {
             tokens,
             pos: 0,
+            depth: 0,
             diagnostics,
             context: None,
         }
+    }
+
+    /// Runs `f` one nesting level deeper, refusing to go beyond [`MAX_NESTING`].
+    pub(crate) fn nested<T>(&mut self, f: impl FnOnce(&mut Self) -> PResult<T>) -> PResult<T> {
+        if self.depth >= MAX_NESTING {
+            let span = self.peek().span;
+            return Err(self.error(
+                DiagnosticKind::NestingTooDeep,
+                span,
+                format!("formulas or lists nested more than {MAX_NESTING} deep"),
+            ));
+        }
+        self.depth += 1;
+        let result = f(self);
+        self.depth -= 1;
+        result
     }
 
     pub(crate) fn peek(&self) -> Token<'a> {
@@ -282,6 +306,7 @@ impl<'a> Parser<'a> {
             let start = self.pos;
             let outcome = self.parse_section(kind, &mut section);
             self.context = None;
+            self.depth = 0;
             if outcome.is_err() {
                 self.recover(sections, start);
                 if self.at(TokenKind::Eof) {
@@ -398,15 +423,15 @@ pub fn parse_file(sources: &SourceMap, file: FileId) -> (Option<EpddlFile>, Vec<
     match kind_word {
         Some("problem") => {
             let (p, d) = parse_problem(sources, file);
-            (p.map(EpddlFile::Problem), d)
+            (p.map(|p| EpddlFile::Problem(Box::new(p))), d)
         }
         Some("action-type-library") => {
             let (l, d) = parse_library(sources, file);
-            (l.map(EpddlFile::Library), d)
+            (l.map(|l| EpddlFile::Library(Box::new(l))), d)
         }
         _ => {
             let (dom, d) = parse_domain(sources, file);
-            (dom.map(EpddlFile::Domain), d)
+            (dom.map(|x| EpddlFile::Domain(Box::new(x))), d)
         }
     }
 }

@@ -6,7 +6,7 @@ use super::types::TypeTable;
 use crate::epddl::ast::{Library, Name, Term};
 use crate::epddl::diagnostics::DiagnosticKind;
 
-fn first_duplicate<'a>(names: &'a [Name]) -> Option<(&'a Name, &'a Name)> {
+fn first_duplicate(names: &[Name]) -> Option<(&Name, &Name)> {
     names.iter().enumerate().find_map(|(i, n)| {
         names[..i]
             .iter()
