@@ -1,5 +1,70 @@
 //! Shared fixtures for the criterion benchmarks under `benches/benches/`.
 //!
-//! The benchmarks themselves live in `benches/benches/*.rs`; this library holds the model
-//! generators they share, so that every benchmark builds its inputs the same way.
+//! The benchmarks live in `benches/benches/*.rs`; this library holds the model generators they
+//! share, so that every benchmark builds its inputs the same way.
 #![deny(missing_docs)]
+
+use del_core::puzzles::MuddyChildren;
+use del_core::{AgentId, AtomId, KripkeModel, ModelBuilder, Vocabulary, WorldId};
+use std::sync::Arc;
+
+/// The muddy children with `n` children, the first half muddy.
+#[must_use]
+pub fn muddy_children(n: usize) -> MuddyChildren {
+    let actual: Vec<bool> = (0..n).map(|i| i < n.div_ceil(2)).collect();
+    MuddyChildren::new(n, &actual)
+}
+
+/// A model of `copies × 2^n` worlds that contracts to far fewer: `copies` copies of the
+/// muddy-children frame on `n` children, where each child's relation links a world to its
+/// twin in every copy chosen by a fixed pseudo-random pattern, and only the first `visible`
+/// atoms are in the vocabulary. Refinement then needs several rounds to separate the worlds
+/// the visible atoms do not tell apart.
+///
+/// # Panics
+///
+/// Panics if `visible > n` or `n > 20`.
+#[must_use]
+pub fn blown_up_model(n: usize, copies: usize, visible: usize) -> KripkeModel {
+    assert!(visible <= n && n <= 20);
+    let mut vocab = Vocabulary::new();
+    let children: Vec<AgentId> = (0..n)
+        .map(|i| vocab.add_agent(&format!("c{i}")).expect("identifier"))
+        .collect();
+    let atoms: Vec<AtomId> = (0..visible)
+        .map(|i| {
+            vocab
+                .add_atom("muddy", &[&format!("c{i}")])
+                .expect("identifier")
+        })
+        .collect();
+    let mut builder = ModelBuilder::new(Arc::new(vocab));
+    let base = 1usize << n;
+    let index = |world: usize, copy: usize| WorldId::new(copy * base + world);
+    for _copy in 0..copies {
+        for w in 0..base {
+            builder.add_world((0..visible).filter(|&i| w >> i & 1 == 1).map(|i| atoms[i]));
+        }
+    }
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = || {
+        // A fixed xorshift sequence: the same model on every run and every machine.
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    for copy in 0..copies {
+        for w in 0..base {
+            for (i, &child) in children.iter().enumerate() {
+                let twin = w ^ (1 << i);
+                let other = (next() % copies as u64) as usize;
+                builder.add_edge(child, index(w, copy), index(w, copy));
+                builder.add_edge(child, index(w, copy), index(twin, other));
+                builder.add_edge(child, index(twin, other), index(w, copy));
+            }
+        }
+    }
+    builder.designate(index(0, 0));
+    builder.build().expect("the blown-up model is well formed")
+}

@@ -1,0 +1,113 @@
+//! del-core benchmarks: product update and evaluation on muddy children (n = 10 and 12, that
+//! is 1 024 and 4 096 worlds), and contraction of a 10^5-world model.
+//!
+//! Each group measures a baseline in the same run, so results are read as ratios: product
+//! update against cloning the model (one pass over its memory), the bitset evaluator against
+//! the naive reference evaluator, and contraction against computing the generated submodel
+//! (one traversal).
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use del_core::action_type::public_announcement;
+use del_core::reference;
+use delkit_benches::{blown_up_model, muddy_children};
+use std::hint::black_box;
+
+fn product_update(c: &mut Criterion) {
+    let mut group = c.benchmark_group("core/product_update");
+    for n in [10, 12] {
+        let puzzle = muddy_children(n);
+        let model = &puzzle.model;
+        let all_worlds = model
+            .with_designated(del_core::WorldSet::full(model.num_worlds()))
+            .unwrap();
+        let father =
+            public_announcement("father", model.vocab().clone(), puzzle.at_least_one_muddy())
+                .unwrap();
+        let nobody =
+            public_announcement("nobody", model.vocab().clone(), puzzle.nobody_knows()).unwrap();
+        group.bench_with_input(
+            BenchmarkId::new("baseline_clone", n),
+            &all_worlds,
+            |b, m| b.iter(|| black_box(m.clone())),
+        );
+        group.bench_with_input(BenchmarkId::new("father", n), &all_worlds, |b, m| {
+            b.iter(|| black_box(m.update(&father).unwrap()))
+        });
+        let after_father = all_worlds.update(&father).unwrap().unwrap().model;
+        group.bench_with_input(
+            BenchmarkId::new("nobody_knows", n),
+            &after_father,
+            |b, m| b.iter(|| black_box(m.update(&nobody).unwrap())),
+        );
+    }
+    group.finish();
+}
+
+fn evaluation(c: &mut Criterion) {
+    let mut group = c.benchmark_group("core/evaluation");
+    group.sample_size(20);
+    for n in [10, 12] {
+        let puzzle = muddy_children(n);
+        let model = &puzzle.model;
+        let nobody = puzzle.nobody_knows();
+        let common = del_core::Formula::common(del_core::Group::All, nobody.clone());
+        group.bench_with_input(BenchmarkId::new("nobody_knows/bitset", n), model, |b, m| {
+            b.iter(|| black_box(m.extension(&nobody).unwrap()))
+        });
+        group.bench_with_input(
+            BenchmarkId::new("nobody_knows/baseline_naive", n),
+            model,
+            |b, m| {
+                b.iter(|| {
+                    black_box(
+                        m.worlds()
+                            .filter(|&w| reference::holds(m, w, &nobody).unwrap())
+                            .count(),
+                    )
+                })
+            },
+        );
+        group.bench_with_input(BenchmarkId::new("common/bitset", n), model, |b, m| {
+            b.iter(|| black_box(m.extension(&common).unwrap()))
+        });
+        // The naive common knowledge walks the whole model from every world: quadratic, so it
+        // is measured on the smaller model only.
+        if n == 10 {
+            group.bench_with_input(
+                BenchmarkId::new("common/baseline_naive", n),
+                model,
+                |b, m| {
+                    b.iter(|| {
+                        black_box(
+                            m.worlds()
+                                .filter(|&w| reference::holds(m, w, &common).unwrap())
+                                .count(),
+                        )
+                    })
+                },
+            );
+        }
+    }
+    group.finish();
+}
+
+fn contraction(c: &mut Criterion) {
+    let mut group = c.benchmark_group("core/contraction");
+    group.sample_size(10);
+    // 25 copies of the 12-child frame: 102 400 worlds, 3 visible atoms.
+    let model = blown_up_model(12, 25, 3);
+    assert_eq!(model.num_worlds(), 102_400);
+    group.bench_function("baseline_generated_submodel/102400", |b| {
+        b.iter(|| black_box(model.generated_submodel()))
+    });
+    group.bench_function("contract/102400", |b| {
+        b.iter(|| black_box(model.contract()))
+    });
+    group.bench_function("canonical/102400", |b| {
+        b.iter(|| black_box(model.canonical()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, product_update, evaluation, contraction);
+criterion_main!(benches);
