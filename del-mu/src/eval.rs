@@ -1,0 +1,572 @@
+//! The fast evaluator: closed subformulas once as bit planes, fixed points by semi-naive
+//! (frontier) propagation that records each cell's Kleene stage, inner fixed points
+//! warm-started where that is sound and recomputed where it is not.
+//!
+//! Every fixed point is a least one after lowering (see [`crate::lower`]), so propagation
+//! only ever adds cells. A fixed point μZ. φ is solved in rounds: round k hands the cells that
+//! entered Z at stage k (the frontier) to the leaves reading Z, and each node of φ turns the
+//! new cells of its operands into its own new cells (a ◇ node marks the neighbours of each
+//! new cell, an ∧ node keeps the new cells of one operand that the other holds, and so on).
+//! After the round, the body's new cells are exactly Z_{k+1} \ Z_k, the cells of stage k + 1.
+//! Each cell enters each node once, so a round costs the size of its frontier, not of the
+//! grid.
+//!
+//! An inner μY inside the body of Z only grows as Z grows and its old value is a post-fixed
+//! point of its new body, so it continues from where it stopped (warm start). The complement
+//! of an inner μ (a ν of the formula) would have to shrink, which propagation cannot do; it is
+//! recomputed from scratch whenever a variable it reads changes (alternation by nesting).
+//!
+//! The reachability formula μZ. (T ∨ (S ∧ ◇Z)) is recognised after constant folding and
+//! solved by a dedicated frontier loop over padded planes, a breadth-first search in all but
+//! name.
+
+use crate::domain::Domain;
+use crate::error::MuError;
+use crate::grid::Connectivity;
+use crate::lower::{lower, Ir, WorldRelation};
+use crate::planes::{Layout, Planes};
+use crate::result::{FixedPointKind, MuResult};
+use crate::syntax::MuFormula;
+use std::rc::Rc;
+
+/// Evaluation settings, passed by value.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Default)]
+pub struct Config {
+    pub(crate) connectivity: Connectivity,
+}
+
+impl Config {
+    /// Four-connectivity.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Sets the grid moves of ◇ and □.
+    #[must_use]
+    pub fn connectivity(mut self, connectivity: Connectivity) -> Self {
+        self.connectivity = connectivity;
+        self
+    }
+
+    /// The grid moves of ◇ and □.
+    #[must_use]
+    pub fn get_connectivity(&self) -> Connectivity {
+        self.connectivity
+    }
+}
+
+/// The fast evaluator (immutable; one can serve any number of evaluations).
+///
+/// # Complexity
+///
+/// For an alternation-free formula, O(|φ| · n · m) for n = cells × worlds and m moves per
+/// cell (plus the relation sizes for K and D), independently of the number of iterations.
+/// An alternating inner fixed point is recomputed at each step of the one around it.
+///
+/// # Example
+///
+/// ```
+/// use del_mu::{parse, Config, Domain, Evaluator, GridLayer};
+/// let mut d = Domain::new(5, 1).unwrap();
+/// d.add_layer("dock", GridLayer::from_fn(5, 1, |x, _| x == 0)).unwrap();
+/// d.add_layer("safe", GridLayer::from_fn(5, 1, |x, _| x != 2)).unwrap();
+/// let f = parse("mu Z. dock | safe & <>Z").unwrap();
+/// let r = Evaluator::new(Config::new()).evaluate(&f, &d).unwrap();
+/// assert_eq!((r.stage(0, 1, 0), r.stage(0, 3, 0), r.iterations()), (Some(2), None, 2));
+/// assert_eq!(r, del_mu::reference::evaluate(&f, &d, &Config::new()).unwrap());
+/// ```
+#[derive(Clone, Debug, Default)]
+pub struct Evaluator {
+    config: Config,
+}
+
+impl Evaluator {
+    /// An evaluator with the given settings.
+    #[must_use]
+    pub fn new(config: Config) -> Self {
+        Self { config }
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// Evaluates `formula` at every (cell, world) pair of `domain`; the result is exactly
+    /// the reference's ([`crate::reference::evaluate`]): region, every stage and the iteration
+    /// count.
+    ///
+    /// # Errors
+    ///
+    /// As [`crate::reference::evaluate`].
+    pub fn evaluate(&self, formula: &MuFormula, domain: &Domain<'_>) -> Result<MuResult, MuError> {
+        formula.check()?;
+        let layout = Layout::new(domain.width(), domain.height(), domain.num_worlds());
+        let interior = Rc::new(Planes::interior(&layout));
+        let lowered = lower(formula, domain, layout, interior.clone())?;
+        let ctx = Ctx::new(
+            layout,
+            interior,
+            self.config.connectivity,
+            lowered.relations,
+        );
+        let mut arena = vec![Planes::empty(&layout); lowered.num_vars];
+        let (region, stages, iterations) = match &lowered.root {
+            Ir::Mu { var, body, .. } | Ir::CoMu { var, body, .. } => {
+                let mut stages = vec![0u32; layout.total_bits()];
+                let mut solver = Solver::new(body, Some(*var), &[*var], &mut arena, &ctx);
+                let iterations = match solver.as_reach(*var) {
+                    Some((target, safe)) => {
+                        reach(&ctx, &target, &safe, &mut arena[*var], &mut stages)
+                    }
+                    None => solver.run(&[], &mut arena, &ctx, Some(&mut stages)).1,
+                };
+                let value = std::mem::replace(&mut arena[*var], Planes::empty(&layout));
+                let region = if matches!(lowered.root, Ir::CoMu { .. }) {
+                    value.complement_within(&ctx.interior)
+                } else {
+                    value
+                };
+                (region, stages, iterations)
+            }
+            other => (evaluate_ir(other, &mut arena, &ctx), Vec::new(), 0),
+        };
+        let kind = match formula {
+            MuFormula::Mu(..) => Some(FixedPointKind::Least),
+            MuFormula::Nu(..) => Some(FixedPointKind::Greatest),
+            _ => None,
+        };
+        Ok(MuResult {
+            layout,
+            connectivity: self.config.connectivity,
+            region,
+            stages,
+            iterations,
+            kind,
+            designated: domain.designated(),
+        })
+    }
+}
+
+/// What every solver of one evaluation shares.
+struct Ctx {
+    layout: Layout,
+    interior: Rc<Planes>,
+    offsets: Vec<isize>,
+    /// Interior cells with no grid neighbour, where □ holds vacuously.
+    square_vacuous: Planes,
+    relations: Vec<WorldRelation>,
+}
+
+impl Ctx {
+    fn new(
+        layout: Layout,
+        interior: Rc<Planes>,
+        connectivity: Connectivity,
+        relations: Vec<WorldRelation>,
+    ) -> Self {
+        let offsets = layout.offsets(connectivity);
+        let mut square_vacuous = Planes::empty(&layout);
+        for g in interior.ones() {
+            if offsets.iter().all(|&o| !interior.contains(neighbour(g, o))) {
+                square_vacuous.insert(g);
+            }
+        }
+        Self {
+            layout,
+            interior,
+            offsets,
+            square_vacuous,
+            relations,
+        }
+    }
+}
+
+#[inline]
+fn neighbour(g: u32, offset: isize) -> u32 {
+    (g as isize + offset) as u32
+}
+
+/// The value of a node that reads no live variable, with the variables it reads taken from
+/// `arena`.
+fn evaluate_ir(ir: &Ir, arena: &mut [Planes], ctx: &Ctx) -> Planes {
+    match ir {
+        Ir::Const(p) => (**p).clone(),
+        Ir::Var {
+            var,
+            negated: false,
+        } => arena[*var].clone(),
+        Ir::Var { var, negated: true } => arena[*var].complement_within(&ctx.interior),
+        Ir::Mu { var, body, .. } | Ir::CoMu { var, body, .. } => {
+            let mut solver = Solver::new(body, Some(*var), &[*var], arena, ctx);
+            solver.run(&[], arena, ctx, None);
+            let value = std::mem::replace(&mut arena[*var], Planes::empty(&ctx.layout));
+            if matches!(ir, Ir::CoMu { .. }) {
+                value.complement_within(&ctx.interior)
+            } else {
+                value
+            }
+        }
+        _ => {
+            let mut solver = Solver::new(ir, None, &[], arena, ctx);
+            solver.pass(&[], true, arena, ctx);
+            std::mem::replace(
+                &mut solver.values[solver.nodes.len() - 1],
+                Planes::empty(&ctx.layout),
+            )
+        }
+    }
+}
+
+/// A node of a solver's body, with operands by index (operands come first).
+enum Node<'ir> {
+    Const(Rc<Planes>),
+    /// A variable whose new cells arrive as deltas.
+    Live(usize),
+    Or(usize, usize),
+    And(usize, usize),
+    Dia(usize),
+    Square(usize),
+    RelBox(usize, usize),
+    RelDia(usize, usize),
+    /// An inner μ that grows with the live variables: continued, never restarted.
+    Warm(Box<Solver<'ir>>),
+    /// A complemented inner μ that reads live variables: recomputed when they change.
+    Cold {
+        ir: &'ir Ir,
+        reads: Vec<usize>,
+    },
+}
+
+/// The semi-naive state of one body: each node's current value and new cells.
+struct Solver<'ir> {
+    own: Option<usize>,
+    nodes: Vec<Node<'ir>>,
+    values: Vec<Planes>,
+    deltas: Vec<Vec<u32>>,
+    started: bool,
+}
+
+impl<'ir> Solver<'ir> {
+    /// A solver of `body` whose variables `live` arrive as deltas (`own` among them, the
+    /// variable this solver iterates, if any); every other variable is read from `arena`
+    /// now, as a constant. The own variable starts empty.
+    fn new(
+        body: &'ir Ir,
+        own: Option<usize>,
+        live: &[usize],
+        arena: &mut [Planes],
+        ctx: &Ctx,
+    ) -> Self {
+        if let Some(v) = own {
+            arena[v] = Planes::empty(&ctx.layout);
+        }
+        let mut solver = Solver {
+            own,
+            nodes: Vec::new(),
+            values: Vec::new(),
+            deltas: Vec::new(),
+            started: false,
+        };
+        solver.add(body, true, live, arena, ctx);
+        solver.values = solver
+            .nodes
+            .iter()
+            .map(|_| Planes::empty(&ctx.layout))
+            .collect();
+        solver.deltas = solver.nodes.iter().map(|_| Vec::new()).collect();
+        solver
+    }
+
+    fn add(
+        &mut self,
+        ir: &'ir Ir,
+        is_root: bool,
+        live: &[usize],
+        arena: &mut [Planes],
+        ctx: &Ctx,
+    ) -> usize {
+        let reads: Vec<usize> = ir
+            .free_vars()
+            .into_iter()
+            .filter(|v| live.contains(v))
+            .collect();
+        let node = if reads.is_empty() && !is_root && !matches!(ir, Ir::Const(_)) {
+            // Reads nothing that changes while this solver runs: a constant, computed once.
+            Node::Const(Rc::new(evaluate_ir(ir, arena, ctx)))
+        } else {
+            match ir {
+                Ir::Const(p) => Node::Const(p.clone()),
+                Ir::Var { var, negated } => {
+                    if reads.is_empty() {
+                        Node::Const(Rc::new(evaluate_ir(ir, arena, ctx)))
+                    } else {
+                        debug_assert!(!negated, "a live variable is read positively");
+                        Node::Live(*var)
+                    }
+                }
+                Ir::Or(a, b) => {
+                    let (a, b) = (
+                        self.add(a, false, live, arena, ctx),
+                        self.add(b, false, live, arena, ctx),
+                    );
+                    Node::Or(a, b)
+                }
+                Ir::And(a, b) => {
+                    let (a, b) = (
+                        self.add(a, false, live, arena, ctx),
+                        self.add(b, false, live, arena, ctx),
+                    );
+                    Node::And(a, b)
+                }
+                Ir::Dia(a) => Node::Dia(self.add(a, false, live, arena, ctx)),
+                Ir::Square(a) => Node::Square(self.add(a, false, live, arena, ctx)),
+                Ir::RelBox(r, a) => Node::RelBox(*r, self.add(a, false, live, arena, ctx)),
+                Ir::RelDia(r, a) => Node::RelDia(*r, self.add(a, false, live, arena, ctx)),
+                Ir::Mu { var, body, .. } => {
+                    let mut inner_live = live.to_vec();
+                    inner_live.push(*var);
+                    Node::Warm(Box::new(Solver::new(
+                        body,
+                        Some(*var),
+                        &inner_live,
+                        arena,
+                        ctx,
+                    )))
+                }
+                Ir::CoMu { .. } => Node::Cold { ir, reads },
+            }
+        };
+        self.nodes.push(node);
+        self.nodes.len() - 1
+    }
+
+    /// Recognises μZ. (T ∨ (S ∧ ◇Z)) and μZ. (T ∨ ◇Z), in either operand order.
+    fn as_reach(&self, own: usize) -> Option<(Rc<Planes>, Option<Rc<Planes>>)> {
+        let constant = |i: usize| match &self.nodes[i] {
+            Node::Const(p) => Some(p.clone()),
+            _ => None,
+        };
+        let dia_of_own = |i: usize| matches!(self.nodes[i], Node::Dia(j) if matches!(self.nodes[j], Node::Live(v) if v == own));
+        let Node::Or(a, b) = self.nodes[self.nodes.len() - 1] else {
+            return None;
+        };
+        let (target, step) = match (constant(a), constant(b)) {
+            (Some(t), _) => (t, b),
+            (_, Some(t)) => (t, a),
+            _ => return None,
+        };
+        if dia_of_own(step) {
+            return Some((target, None));
+        }
+        let Node::And(c, d) = self.nodes[step] else {
+            return None;
+        };
+        match (constant(c), constant(d)) {
+            (Some(s), _) if dia_of_own(d) => Some((target, Some(s))),
+            (_, Some(s)) if dia_of_own(c) => Some((target, Some(s))),
+            _ => None,
+        }
+    }
+
+    /// Runs rounds until the own variable is stable, starting with the deltas `outer` of
+    /// the live variables of enclosing solvers. Returns the cells the own variable gained and
+    /// the number of rounds that added cells; records stage = round when asked.
+    fn run(
+        &mut self,
+        outer: &[(usize, Vec<u32>)],
+        arena: &mut [Planes],
+        ctx: &Ctx,
+        mut stages: Option<&mut Vec<u32>>,
+    ) -> (Vec<u32>, usize) {
+        let own = self.own.expect("run is for fixed points");
+        let root = self.nodes.len() - 1;
+        let mut live: Vec<(usize, Vec<u32>)> = outer.to_vec();
+        let mut gained = Vec::new();
+        let mut rounds = 0;
+        loop {
+            let first = !self.started;
+            self.started = true;
+            self.pass(&live, first, arena, ctx);
+            let frontier = std::mem::take(&mut self.deltas[root]);
+            if frontier.is_empty() {
+                return (gained, rounds);
+            }
+            rounds += 1;
+            for &g in &frontier {
+                arena[own].insert(g);
+                if let Some(stages) = stages.as_deref_mut() {
+                    stages[g as usize] = rounds as u32;
+                }
+            }
+            gained.extend_from_slice(&frontier);
+            live.clear();
+            live.push((own, frontier));
+        }
+    }
+
+    /// One propagation pass: each node turns its operands' new cells into its own. On the
+    /// first pass every leaf hands over its whole current value.
+    fn pass(&mut self, live: &[(usize, Vec<u32>)], first: bool, arena: &mut [Planes], ctx: &Ctx) {
+        for i in 0..self.nodes.len() {
+            let mut out = std::mem::take(&mut self.deltas[i]);
+            out.clear();
+            let (before, rest) = self.values.split_at_mut(i);
+            let value = &mut rest[0];
+            let deltas = &self.deltas;
+            let mut push = |g: u32, out: &mut Vec<u32>| {
+                if value.insert(g) {
+                    out.push(g);
+                }
+            };
+            let boxed = matches!(self.nodes[i], Node::RelBox(..));
+            match &mut self.nodes[i] {
+                Node::Const(p) => {
+                    if first {
+                        for g in p.ones() {
+                            push(g, &mut out);
+                        }
+                    }
+                }
+                Node::Live(v) => {
+                    if first {
+                        for g in arena[*v].ones() {
+                            push(g, &mut out);
+                        }
+                    } else if let Some((_, d)) = live.iter().find(|(w, _)| w == v) {
+                        for &g in d {
+                            push(g, &mut out);
+                        }
+                    }
+                }
+                Node::Or(a, b) => {
+                    for &g in deltas[*a].iter().chain(&deltas[*b]) {
+                        push(g, &mut out);
+                    }
+                }
+                Node::And(a, b) => {
+                    for &g in &deltas[*a] {
+                        if before[*b].contains(g) {
+                            push(g, &mut out);
+                        }
+                    }
+                    for &g in &deltas[*b] {
+                        if before[*a].contains(g) {
+                            push(g, &mut out);
+                        }
+                    }
+                }
+                Node::Dia(a) => {
+                    for &g in &deltas[*a] {
+                        for &o in &ctx.offsets {
+                            let h = neighbour(g, o);
+                            if ctx.interior.contains(h) {
+                                push(h, &mut out);
+                            }
+                        }
+                    }
+                }
+                Node::Square(a) => {
+                    if first {
+                        for g in ctx.square_vacuous.ones() {
+                            push(g, &mut out);
+                        }
+                    }
+                    let operand = &before[*a];
+                    for &g in &deltas[*a] {
+                        for &o in &ctx.offsets {
+                            let h = neighbour(g, o);
+                            if ctx.interior.contains(h)
+                                && ctx.offsets.iter().all(|&p| {
+                                    let n = neighbour(h, p);
+                                    !ctx.interior.contains(n) || operand.contains(n)
+                                })
+                            {
+                                push(h, &mut out);
+                            }
+                        }
+                    }
+                }
+                Node::RelBox(r, a) | Node::RelDia(r, a) => {
+                    let rel = &ctx.relations[*r];
+                    if first && boxed {
+                        for g in rel.vacuous.ones() {
+                            push(g, &mut out);
+                        }
+                    }
+                    let plane = ctx.layout.plane_bits as u32;
+                    let operand = &before[*a];
+                    for &g in &deltas[*a] {
+                        let (world, cell) = (g / plane, g % plane);
+                        for &w in &rel.pred[world as usize] {
+                            let all = !boxed
+                                || rel.succ[w as usize]
+                                    .iter()
+                                    .all(|&v| operand.contains(v * plane + cell));
+                            if all {
+                                push(w * plane + cell, &mut out);
+                            }
+                        }
+                    }
+                }
+                Node::Warm(inner) => {
+                    let outer: Vec<(usize, Vec<u32>)> = live.to_vec();
+                    let (gained, _) = inner.run(&outer, arena, ctx, None);
+                    for g in gained {
+                        push(g, &mut out);
+                    }
+                }
+                Node::Cold { ir, reads } => {
+                    let changed =
+                        first || live.iter().any(|(v, d)| !d.is_empty() && reads.contains(v));
+                    if changed {
+                        let fresh = evaluate_ir(ir, arena, ctx);
+                        for g in fresh.ones() {
+                            push(g, &mut out);
+                        }
+                    }
+                }
+            }
+            self.deltas[i] = out;
+        }
+    }
+}
+
+/// μZ. (T ∨ (S ∧ ◇Z)) by frontier propagation over padded planes: stage 1 is T, stage k + 1
+/// the cells of S not yet reached next to a cell of stage k. Returns the iteration count.
+fn reach(
+    ctx: &Ctx,
+    target: &Planes,
+    safe: &Option<Rc<Planes>>,
+    region: &mut Planes,
+    stages: &mut [u32],
+) -> usize {
+    let safe: &Planes = safe.as_deref().unwrap_or(&ctx.interior);
+    let mut frontier: Vec<u32> = target.ones().collect();
+    let mut next = Vec::with_capacity(frontier.len());
+    for &g in &frontier {
+        stages[g as usize] = 1;
+    }
+    let mut round = 0u32;
+    while !frontier.is_empty() {
+        round += 1;
+        for &g in &frontier {
+            region.insert(g);
+        }
+        next.clear();
+        for &g in &frontier {
+            for &o in &ctx.offsets {
+                let h = neighbour(g, o);
+                // The border of `safe` is zero, so no move leaves the grid.
+                if stages[h as usize] == 0 && safe.contains(h) {
+                    stages[h as usize] = round + 1;
+                    next.push(h);
+                }
+            }
+        }
+        std::mem::swap(&mut frontier, &mut next);
+    }
+    round as usize
+}

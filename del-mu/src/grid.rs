@@ -1,0 +1,162 @@
+//! Plain grid layers (a width × height array of booleans) and the grid moves of ◇ and □.
+
+use std::fmt;
+
+/// The moves of one grid step, chosen per evaluation.
+#[derive(Copy, Clone, PartialEq, Eq, Hash, Debug, Default)]
+#[non_exhaustive]
+pub enum Connectivity {
+    /// North, south, east and west.
+    #[default]
+    Four,
+    /// The four of [`Connectivity::Four`] and the four diagonals.
+    Eight,
+}
+
+impl Connectivity {
+    /// The (dx, dy) of each move, in a fixed order.
+    #[must_use]
+    pub fn moves(self) -> &'static [(i32, i32)] {
+        match self {
+            Connectivity::Four => &[(1, 0), (-1, 0), (0, 1), (0, -1)],
+            Connectivity::Eight => &[
+                (1, 0),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (1, -1),
+                (-1, 1),
+                (-1, -1),
+            ],
+        }
+    }
+}
+
+/// A width × height layer of booleans, one bit per cell, row-major with `y` the row.
+///
+/// This is the grid an atom reads: the crate knows nothing of occupancy or robots.
+#[derive(Clone, PartialEq, Eq, Hash)]
+pub struct GridLayer {
+    width: usize,
+    height: usize,
+    bits: Vec<u64>,
+}
+
+impl GridLayer {
+    /// An all-false layer.
+    #[must_use]
+    pub fn new(width: usize, height: usize) -> Self {
+        Self {
+            width,
+            height,
+            bits: vec![0; (width * height).div_ceil(64)],
+        }
+    }
+
+    /// The layer with `f(x, y)` at each cell.
+    #[must_use]
+    pub fn from_fn(width: usize, height: usize, mut f: impl FnMut(usize, usize) -> bool) -> Self {
+        let mut layer = Self::new(width, height);
+        for y in 0..height {
+            for x in 0..width {
+                if f(x, y) {
+                    layer.set(x, y, true);
+                }
+            }
+        }
+        layer
+    }
+
+    /// An all-true layer.
+    #[must_use]
+    pub fn full(width: usize, height: usize) -> Self {
+        Self::from_fn(width, height, |_, _| true)
+    }
+
+    /// The width (number of columns).
+    #[must_use]
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// The height (number of rows).
+    #[must_use]
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// The value at `(x, y)`; false outside the layer.
+    #[inline]
+    #[must_use]
+    pub fn get(&self, x: usize, y: usize) -> bool {
+        if x >= self.width || y >= self.height {
+            return false;
+        }
+        let i = y * self.width + x;
+        self.bits[i / 64] >> (i % 64) & 1 == 1
+    }
+
+    /// Sets the value at `(x, y)`.
+    ///
+    /// # Panics
+    ///
+    /// Panics if `(x, y)` is outside the layer.
+    pub fn set(&mut self, x: usize, y: usize, value: bool) {
+        assert!(
+            x < self.width && y < self.height,
+            "cell ({x}, {y}) outside the layer"
+        );
+        let i = y * self.width + x;
+        if value {
+            self.bits[i / 64] |= 1 << (i % 64);
+        } else {
+            self.bits[i / 64] &= !(1 << (i % 64));
+        }
+    }
+
+    /// The number of true cells.
+    #[must_use]
+    pub fn count(&self) -> usize {
+        self.bits.iter().map(|w| w.count_ones() as usize).sum()
+    }
+
+    /// The true cells, row by row.
+    pub fn cells(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        (0..self.height)
+            .flat_map(move |y| (0..self.width).map(move |x| (x, y)))
+            .filter(move |&(x, y)| self.get(x, y))
+    }
+}
+
+impl fmt::Debug for GridLayer {
+    /// One line per row, `#` for true and `.` for false.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "GridLayer {}x{}", self.width, self.height)?;
+        for y in 0..self.height {
+            for x in 0..self.width {
+                f.write_str(if self.get(x, y) { "#" } else { "." })?;
+            }
+            writeln!(f)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn set_get_count() {
+        let mut l = GridLayer::new(3, 2);
+        l.set(2, 1, true);
+        assert!(l.get(2, 1));
+        assert!(!l.get(1, 1));
+        assert!(!l.get(5, 0));
+        assert_eq!(l.count(), 1);
+        assert_eq!(l.cells().collect::<Vec<_>>(), [(2, 1)]);
+        l.set(2, 1, false);
+        assert_eq!(l.count(), 0);
+    }
+}
