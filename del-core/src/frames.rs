@@ -297,6 +297,122 @@ impl KripkeModel {
     }
 }
 
+/// The formula that holds exactly where `formula` holds without relying on an empty
+/// relation: every knowledge modality in a positive position is strengthened to demand that
+/// its agents consider some world possible (K_a ψ becomes K_a ψ ∧ ¬K_a ⊥, D_G ψ becomes
+/// D_G ψ ∧ ¬D_G ⊥, and C_G ψ also demands it along every path). Modalities in negative positions
+/// are left alone: there an empty relation makes ¬K_a ψ false, which is never an advantage.
+/// Connectives of mixed polarity (↔, oneof, Kw) are expanded first.
+///
+/// A precondition that holds at a world but whose strict form does not is satisfied only
+/// vacuously there: the defect of the report's Section 5.
+#[must_use]
+pub fn strict_form(vocab: &crate::Vocabulary, formula: &Formula) -> Formula {
+    strict(vocab.num_agents(), formula, true)
+}
+
+fn not_empty(agent: AgentId) -> Formula {
+    Formula::not(Formula::knows(agent, Formula::False))
+}
+
+fn strict(num_agents: usize, formula: &Formula, positive: bool) -> Formula {
+    let same = |f: &Formula| strict(num_agents, f, positive);
+    let flip = |f: &Formula| strict(num_agents, f, !positive);
+    match formula {
+        Formula::True | Formula::False | Formula::Atom(_) => formula.clone(),
+        Formula::Not(f) => Formula::not(flip(f)),
+        Formula::And(fs) => Formula::And(fs.iter().map(same).collect()),
+        Formula::Or(fs) => Formula::Or(fs.iter().map(same).collect()),
+        Formula::Implies(a, b) => Formula::implies(flip(a), same(b)),
+        Formula::Iff(a, b) => Formula::and([
+            Formula::implies(flip(a), same(b)),
+            Formula::implies(flip(b), same(a)),
+        ]),
+        Formula::OneOf(fs) => Formula::or((0..fs.len()).map(|i| {
+            Formula::and(fs.iter().enumerate().map(|(j, f)| {
+                if i == j {
+                    same(f)
+                } else {
+                    Formula::not(flip(f))
+                }
+            }))
+        })),
+        Formula::Knows(a, f) => guard(positive, &[*a], Formula::knows(*a, same(f))),
+        Formula::KnowsWhether(a, f) => guard(
+            positive,
+            &[*a],
+            Formula::or([
+                Formula::knows(*a, same(f)),
+                Formula::knows(*a, Formula::not(flip(f))),
+            ]),
+        ),
+        Formula::Everybody(g, f) => guard(
+            positive,
+            &g.members(num_agents),
+            Formula::everybody(g.clone(), same(f)),
+        ),
+        Formula::Distributed(g, f) => {
+            let body = Formula::distributed(g.clone(), same(f));
+            if positive {
+                Formula::and([
+                    body,
+                    Formula::not(Formula::distributed(g.clone(), Formula::False)),
+                ])
+            } else {
+                body
+            }
+        }
+        Formula::Common(g, f) => {
+            let body = Formula::common(g.clone(), same(f));
+            if positive {
+                let members = g.members(num_agents);
+                let serial = Formula::and(members.iter().map(|&a| not_empty(a)));
+                Formula::and([body, serial.clone(), Formula::common(g.clone(), serial)])
+            } else {
+                body
+            }
+        }
+        Formula::After {
+            action,
+            event,
+            body,
+        } => Formula::after(action.clone(), *event, same(body)),
+        Formula::Announce(announced, body) => Formula::announce((**announced).clone(), same(body)),
+    }
+}
+
+fn guard(positive: bool, agents: &[AgentId], body: Formula) -> Formula {
+    if positive {
+        Formula::and(std::iter::once(body).chain(agents.iter().map(|&a| not_empty(a))))
+    } else {
+        body
+    }
+}
+
+impl KripkeModel {
+    /// The worlds where `formula` holds without relying on an empty relation (the extension of
+    /// its [`strict_form`]).
+    ///
+    /// # Errors
+    ///
+    /// As [`KripkeModel::extension`].
+    pub fn strict_extension(&self, formula: &Formula) -> Result<WorldSet, CheckError> {
+        self.extension(&strict_form(&self.vocab, formula))
+    }
+
+    /// The worlds where `formula` holds only vacuously: in its extension, not in its strict
+    /// extension.
+    ///
+    /// # Errors
+    ///
+    /// As [`KripkeModel::extension`].
+    pub fn vacuous_extension(&self, formula: &Formula) -> Result<WorldSet, CheckError> {
+        let mut holds = self.extension(formula)?;
+        holds.difference_with(&self.strict_extension(formula)?);
+        Ok(holds)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -341,6 +457,22 @@ mod tests {
         let found = m.vacuous_knowledge(&nested).unwrap();
         assert_eq!(found.len(), 1);
         assert_eq!(found[0].worlds, vec![w0]);
+        // The strict form tells the vacuous truth from the real one.
+        assert_eq!(
+            m.vacuous_extension(&kb_false)
+                .unwrap()
+                .iter()
+                .collect::<Vec<_>>(),
+            [w0]
+        );
+        assert!(m
+            .vacuous_extension(&Formula::not(kb_false.clone()))
+            .unwrap()
+            .is_empty());
+        assert!(m
+            .strict_extension(&Formula::knows(a, Formula::True))
+            .unwrap()
+            .contains(w0));
         // Nothing vacuous about K_a ¬p failing.
         assert!(m
             .vacuous_knowledge(&Formula::knows(a, Formula::atom(p)))

@@ -248,6 +248,19 @@ proptest! {
     }
 
     #[test]
+    fn strict_truth_implies_truth_and_equals_it_on_serial_models(
+        m in arb_model(30), s5 in arb_s5_model(20), f in arb_formula()
+    ) {
+        let strict = m.strict_extension(&f).unwrap();
+        prop_assert!(strict.is_subset(&m.extension(&f).unwrap()));
+        // Where every relation is serial nothing can hold vacuously.
+        prop_assert_eq!(s5.strict_extension(&f).unwrap(), s5.extension(&f).unwrap());
+        if m.vacuity_audit().is_empty() && m.reachable().len() == m.num_worlds() {
+            prop_assert!(m.vacuous_extension(&f).unwrap().is_empty());
+        }
+    }
+
+    #[test]
     fn printing_then_parsing_is_the_identity(f in arb_formula()) {
         let v = vocab();
         let actions: Vec<Arc<EventModel>> = f
