@@ -88,7 +88,7 @@ impl<'m> Domain<'m> {
     }
 
     fn check_index_range(&self, worlds: usize) -> Result<(), MuError> {
-        let padded = (self.width + 2 + 63) / 64 * 64 * (self.height + 2);
+        let padded = (self.width + 2).div_ceil(64) * 64 * (self.height + 2);
         if padded.saturating_mul(worlds) > MAX_INDEX {
             return Err(MuError::new(
                 MuErrorKind::GridSize,
