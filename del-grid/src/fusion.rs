@@ -63,6 +63,17 @@ pub fn fuse(a: &OccupancyGrid, b: &OccupancyGrid) -> Result<OccupancyGrid, Error
     OccupancyGrid::from_data(*a.geometry(), data)
 }
 
+/// The cells where a predicate holds of the values of two grids, a block of bits at a time.
+fn mask_where_pair(a: &[i8], b: &[i8], predicate: impl Fn(i8, i8) -> bool) -> FixedBitSet {
+    let bits = usize::BITS as usize;
+    let blocks = a.chunks(bits).zip(b.chunks(bits)).map(|(x, y)| {
+        x.iter().zip(y).enumerate().fold(0, |block, (k, (&u, &v))| {
+            block | (usize::from(predicate(u, v)) << k)
+        })
+    });
+    FixedBitSet::with_capacity_and_blocks(a.len(), blocks)
+}
+
 /// Cells some sources read occupied and others free.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Contradictions {
@@ -120,9 +131,42 @@ pub struct KnowledgeMap {
     geometry: GridGeometry,
     thresholds: Thresholds,
     names: Vec<String>,
-    layers: Vec<OccupancyGrid>,
+    layers: Vec<Layer>,
     fused: OccupancyGrid,
     regions: Vec<(String, Region)>,
+    /// The cells some layer reads free and another occupied, kept current by every update.
+    contradictions: FixedBitSet,
+}
+
+/// One source's grid and where it reads free and occupied.
+#[derive(Clone, Debug)]
+struct Layer {
+    grid: OccupancyGrid,
+    free: FixedBitSet,
+    occupied: FixedBitSet,
+}
+
+impl Layer {
+    fn new(grid: OccupancyGrid, thresholds: &Thresholds) -> Layer {
+        let (free, occupied) = (thresholds.free_value(), thresholds.occupied_value());
+        Layer {
+            free: mask_where(grid.data(), |v| (0..=free).contains(&v)),
+            occupied: mask_where(grid.data(), |v| v >= occupied),
+            grid,
+        }
+    }
+}
+
+/// The cells whose value satisfies a predicate, built a block of bits at a time.
+fn mask_where(values: &[i8], predicate: impl Fn(i8) -> bool) -> FixedBitSet {
+    let bits = usize::BITS as usize;
+    let blocks = values.chunks(bits).map(|chunk| {
+        chunk
+            .iter()
+            .enumerate()
+            .fold(0, |block, (k, &v)| block | (usize::from(predicate(v)) << k))
+    });
+    FixedBitSet::with_capacity_and_blocks(values.len(), blocks)
 }
 
 impl KnowledgeMap {
@@ -135,6 +179,7 @@ impl KnowledgeMap {
             layers: Vec::new(),
             fused: OccupancyGrid::unknown(geometry),
             regions: Vec::new(),
+            contradictions: FixedBitSet::with_capacity(geometry.cell_count()),
         }
     }
 
@@ -149,7 +194,10 @@ impl KnowledgeMap {
         }
         let id = SourceId(u16::try_from(self.names.len()).expect("at most 65536 sources"));
         self.names.push(name);
-        self.layers.push(OccupancyGrid::unknown(self.geometry));
+        self.layers.push(Layer::new(
+            OccupancyGrid::unknown(self.geometry),
+            &self.thresholds,
+        ));
         id
     }
 
@@ -215,7 +263,7 @@ impl KnowledgeMap {
     /// [`ErrorKind::UnknownSource`].
     pub fn layer(&self, source: SourceId) -> Result<&OccupancyGrid, Error> {
         self.check_source(source)?;
-        Ok(&self.layers[source.index()])
+        Ok(&self.layers[source.index()].grid)
     }
 
     fn check_source(&self, source: SourceId) -> Result<(), Error> {
@@ -238,9 +286,28 @@ impl KnowledgeMap {
     /// (resample the map first with [`crate::resample::resample`]). On error nothing changes.
     ///
     /// # Complexity
-    /// O(cells × sources) for the contradiction count; the merge itself is O(cells).
+    /// O(cells), plus O(cells / 64 × (sources + regions)) word operations for the contradictions
+    /// and the per-region counts.
     pub fn merge(&mut self, source: SourceId, grid: &OccupancyGrid) -> Result<FusionReport, Error> {
-        self.update(source, grid, fuse_values)
+        self.check_source(source)?;
+        self.geometry.check_same(grid.geometry())?;
+        let layer: Vec<i8> = self.layers[source.index()]
+            .grid
+            .data()
+            .iter()
+            .zip(grid.data())
+            .map(|(&old, &incoming)| fuse_values(old, incoming))
+            .collect();
+        // Merging only raises a layer in the order of confidence, so the fused view (the maximum
+        // over the layers) is the maximum of the old view and the new layer.
+        let fused: Vec<i8> = self
+            .fused
+            .data()
+            .iter()
+            .zip(&layer)
+            .map(|(&f, &l)| fuse_values(f, l))
+            .collect();
+        Ok(self.install(source, layer, fused))
     }
 
     /// Replace a source's layer, as when the robot's own SLAM map is revised: cells the new map
@@ -249,60 +316,54 @@ impl KnowledgeMap {
     ///
     /// # Errors
     /// As [`KnowledgeMap::merge`].
+    ///
+    /// # Complexity
+    /// O(cells × sources).
     pub fn replace(
         &mut self,
         source: SourceId,
         grid: &OccupancyGrid,
     ) -> Result<FusionReport, Error> {
-        self.update(source, grid, |_, incoming| incoming)
-    }
-
-    fn update(
-        &mut self,
-        source: SourceId,
-        grid: &OccupancyGrid,
-        combine: impl Fn(i8, i8) -> i8,
-    ) -> Result<FusionReport, Error> {
         self.check_source(source)?;
         self.geometry.check_same(grid.geometry())?;
-        let contradictions_before = self.contradiction_mask();
-        let cells = self.geometry.cell_count();
-        let mut newly_known = FixedBitSet::with_capacity(cells);
-        let mut changed = 0;
-        let layer: Vec<i8> = self.layers[source.index()]
-            .data()
-            .iter()
-            .zip(grid.data())
-            .map(|(&old, &incoming)| combine(old, incoming))
-            .collect();
-        self.layers[source.index()] = OccupancyGrid::from_data(self.geometry, layer)?;
-        let fused: Vec<i8> = (0..cells)
-            .map(|i| {
-                self.layers
-                    .iter()
-                    .fold(UNKNOWN, |acc, l| fuse_values(acc, l.data()[i]))
-            })
-            .collect();
-        for (i, (&before, &after)) in self.fused.data().iter().zip(&fused).enumerate() {
-            if before != after {
-                changed += 1;
-                if before == UNKNOWN {
-                    newly_known.insert(i);
-                }
+        let layer = grid.data().to_vec();
+        let mut fused = vec![UNKNOWN; self.geometry.cell_count()];
+        for (k, other) in self.layers.iter().enumerate() {
+            let values = if k == source.index() {
+                &layer[..]
+            } else {
+                other.grid.data()
+            };
+            for (f, &v) in fused.iter_mut().zip(values) {
+                *f = fuse_values(*f, v);
             }
         }
-        self.fused = OccupancyGrid::from_data(self.geometry, fused)?;
-        let contradictions = self.contradictions();
-        let mut new_contradictions = contradictions.cells.mask().clone();
-        new_contradictions.difference_with(&contradictions_before);
-        Ok(FusionReport {
+        Ok(self.install(source, layer, fused))
+    }
+
+    /// Install a source's new layer and the new fused view, and report what changed.
+    fn install(&mut self, source: SourceId, layer: Vec<i8>, fused: Vec<i8>) -> FusionReport {
+        let before = self.fused.data();
+        let newly_known =
+            mask_where_pair(before, &fused, |old, new| old == UNKNOWN && new != UNKNOWN);
+        let changed = before.iter().zip(&fused).filter(|(a, b)| a != b).count();
+        let layer = OccupancyGrid::from_data(self.geometry, layer)
+            .expect("fused values of valid grids are valid");
+        self.layers[source.index()] = Layer::new(layer, &self.thresholds);
+        self.fused = OccupancyGrid::from_data(self.geometry, fused)
+            .expect("fused values of valid grids are valid");
+        let contradictions = self.contradiction_mask(0..self.layers.len());
+        let mut new_contradictions = contradictions.clone();
+        new_contradictions.difference_with(&self.contradictions);
+        self.contradictions = contradictions.clone();
+        FusionReport {
             source,
             newly_known: newly_known.count_ones(..),
             newly_known_per_region: self.per_region(&newly_known),
             changed,
-            contradictions,
+            contradictions: self.report(contradictions),
             new_contradictions: new_contradictions.count_ones(..),
-        })
+        }
     }
 
     fn per_region(&self, mask: &FixedBitSet) -> Vec<usize> {
@@ -312,28 +373,18 @@ impl KnowledgeMap {
             .collect()
     }
 
-    fn contradiction_mask(&self) -> FixedBitSet {
-        self.contradiction_mask_among(&self.layers.iter().collect::<Vec<_>>())
-    }
-
-    fn contradiction_mask_among(&self, layers: &[&OccupancyGrid]) -> FixedBitSet {
-        let (free, occupied) = (
-            self.thresholds.free_value(),
-            self.thresholds.occupied_value(),
-        );
-        let mut mask = FixedBitSet::with_capacity(self.geometry.cell_count());
-        for i in 0..self.geometry.cell_count() {
-            let (mut any_free, mut any_occupied) = (false, false);
-            for layer in layers {
-                let v = layer.data()[i];
-                any_free |= (0..=free).contains(&v);
-                any_occupied |= v >= occupied;
-            }
-            if any_free && any_occupied {
-                mask.insert(i);
-            }
+    /// The cells that some of the given layers read free and others occupied. A single value is
+    /// never both, so this is the cells some layer reads free and some layer reads occupied.
+    fn contradiction_mask(&self, layers: impl IntoIterator<Item = usize> + Clone) -> FixedBitSet {
+        let cells = self.geometry.cell_count();
+        let mut any_free = FixedBitSet::with_capacity(cells);
+        let mut any_occupied = FixedBitSet::with_capacity(cells);
+        for k in layers {
+            any_free.union_with(&self.layers[k].free);
+            any_occupied.union_with(&self.layers[k].occupied);
         }
-        mask
+        any_free.intersect_with(&any_occupied);
+        any_free
     }
 
     fn report(&self, mask: FixedBitSet) -> Contradictions {
@@ -346,7 +397,7 @@ impl KnowledgeMap {
 
     /// Every cell that some source reads occupied and another free.
     pub fn contradictions(&self) -> Contradictions {
-        self.report(self.contradiction_mask())
+        self.report(self.contradictions.clone())
     }
 
     /// The cells on which two sources disagree (one occupied, the other free): for the robot's own
@@ -359,8 +410,9 @@ impl KnowledgeMap {
         a: SourceId,
         b: SourceId,
     ) -> Result<Contradictions, Error> {
-        let (a, b) = (self.layer(a)?, self.layer(b)?);
-        Ok(self.report(self.contradiction_mask_among(&[a, b])))
+        self.check_source(a)?;
+        self.check_source(b)?;
+        Ok(self.report(self.contradiction_mask([a.index(), b.index()])))
     }
 
     /// Per cell, the source whose reading the fused view shows (the first in source order, on a
@@ -376,7 +428,7 @@ impl KnowledgeMap {
                 }
                 self.layers
                     .iter()
-                    .position(|l| l.data()[i] == fused)
+                    .position(|l| l.grid.data()[i] == fused)
                     .map(|s| SourceId(s as u16))
             })
             .collect()

@@ -6,17 +6,16 @@
 //! envelope of the parabolas `(x − q)² + g(q)²`, built left to right in one pass. Both passes
 //! are linear, so the transform costs a small constant number of passes over the grid, and the
 //! result is *exact*: the squared distance, in cells, from each cell centre to the nearest
-//! obstacle cell centre.
+//! obstacle cell centre. [`inflate`] runs the transform bounded at the radius, which keeps its
+//! exactness within the radius and skips the work beyond it.
 
 use fixedbitset::FixedBitSet;
 
+use crate::distance::{column_steps, LowerEnvelope, FAR_STEPS};
 use crate::error::Error;
 use crate::geometry::GridGeometry;
 use crate::occupancy::{OccupancyGrid, Thresholds, UNKNOWN};
 use crate::region::Region;
-
-/// The squared distance of a cell from which no obstacle can be seen (a grid with no obstacle).
-const FAR: f64 = f64::INFINITY;
 
 /// Squared Euclidean distances, in cells, from each cell centre to the nearest obstacle centre.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,6 +46,9 @@ impl DistanceField {
     }
 
     /// The distance field of the occupied cells of a grid.
+    ///
+    /// # Complexity
+    /// O(width × height).
     pub fn of_occupied(grid: &OccupancyGrid, thresholds: &Thresholds) -> DistanceField {
         let occupied = thresholds.occupied_value();
         let data = grid.data();
@@ -54,15 +56,17 @@ impl DistanceField {
     }
 
     fn of_mask(geometry: GridGeometry, is_obstacle: impl Fn(usize) -> bool) -> DistanceField {
-        let (width, height) = (geometry.width(), geometry.height());
-        let column_distances = column_distances(width, height, is_obstacle);
-        let mut squared_cells = vec![FAR; width * height];
-        let mut envelope = LowerEnvelope::with_capacity(width);
-        for (row_in, row_out) in column_distances
+        let width = geometry.width();
+        let steps = column_steps(width, geometry.height(), FAR_STEPS - 1, is_obstacle);
+        let mut squared_cells = vec![f64::INFINITY; geometry.cell_count()];
+        let mut envelope = LowerEnvelope::default();
+        for (row, out) in steps
             .chunks_exact(width)
             .zip(squared_cells.chunks_exact_mut(width))
         {
-            envelope.transform(row_in, row_out);
+            if envelope.build(row) {
+                envelope.evaluate(0..width, |x, d| out[x] = d as f64);
+            }
         }
         DistanceField {
             geometry,
@@ -116,102 +120,36 @@ pub(crate) fn squared_radius_cells(radius: f64, resolution: f64) -> Result<f64, 
     Ok(cells * cells * (1.0 + 1e-6))
 }
 
-/// Per cell, the distance in cells to the nearest obstacle in the same column, squared (+∞ if
-/// the column has none). Two sweeps over the rows, each contiguous in memory.
-fn column_distances(width: usize, height: usize, is_obstacle: impl Fn(usize) -> bool) -> Vec<f64> {
-    let unreachable = u32::MAX;
-    let mut steps = vec![unreachable; width * height];
-    for y in 0..height {
-        for x in 0..width {
-            let i = y * width + x;
-            steps[i] = if is_obstacle(i) {
-                0
-            } else if y > 0 {
-                steps[i - width].saturating_add(1)
-            } else {
-                unreachable
-            };
+/// The cells within `radius` metres of an obstacle, by the transform bounded at that radius:
+/// only parabolas whose apex lies within the radius are built, and each row is evaluated only
+/// where they can reach.
+pub(crate) fn within_radius(
+    geometry: GridGeometry,
+    radius: f64,
+    is_obstacle: impl Fn(usize) -> bool,
+) -> Result<Region, Error> {
+    let limit = squared_radius_cells(radius, geometry.resolution())?;
+    // Squared distances are integers: the largest admitted is floor(limit).
+    let limit = limit.floor().min(u64::MAX as f64) as u64;
+    let bound = ((limit as f64).sqrt().floor() as u64).min(u64::from(FAR_STEPS - 1)) as u32;
+    let width = geometry.width();
+    let steps = column_steps(width, geometry.height(), bound, is_obstacle);
+    let mut mask = FixedBitSet::with_capacity(geometry.cell_count());
+    let mut envelope = LowerEnvelope::default();
+    for (y, row) in steps.chunks_exact(width).enumerate() {
+        if !envelope.build(row) {
+            continue;
         }
-    }
-    for y in (0..height.saturating_sub(1)).rev() {
-        let (row, below) = steps[y * width..(y + 2) * width].split_at_mut(width);
-        for (cell, &next) in row.iter_mut().zip(below.iter()) {
-            *cell = (*cell).min(next.saturating_add(1));
-        }
-    }
-    steps
-        .into_iter()
-        .map(|s| {
-            if s == unreachable {
-                FAR
-            } else {
-                f64::from(s) * f64::from(s)
+        let (first, last) = envelope.span();
+        let reach = bound as usize;
+        let range = first.saturating_sub(reach)..(last + reach + 1).min(width);
+        envelope.evaluate(range, |x, d| {
+            if d <= limit {
+                mask.insert(y * width + x);
             }
-        })
-        .collect()
-}
-
-/// Scratch space of the one-dimensional transform: the parabolas of the lower envelope and the
-/// boundaries between them.
-struct LowerEnvelope {
-    vertices: Vec<usize>,
-    boundaries: Vec<f64>,
-}
-
-impl LowerEnvelope {
-    fn with_capacity(n: usize) -> LowerEnvelope {
-        LowerEnvelope {
-            vertices: Vec::with_capacity(n),
-            boundaries: Vec::with_capacity(n + 1),
-        }
+        });
     }
-
-    /// `out[x] = min_q (x − q)² + f[q]`, where +∞ entries of `f` take no part.
-    fn transform(&mut self, f: &[f64], out: &mut [f64]) {
-        self.vertices.clear();
-        self.boundaries.clear();
-        for (q, &fq) in f.iter().enumerate() {
-            if fq == FAR {
-                continue;
-            }
-            // Pop parabolas that the new one hides entirely.
-            loop {
-                let Some(&v) = self.vertices.last() else {
-                    self.vertices.push(q);
-                    self.boundaries.push(f64::NEG_INFINITY);
-                    break;
-                };
-                let s = intersection(f, v, q);
-                if s <= *self.boundaries.last().expect("one boundary per vertex") {
-                    self.vertices.pop();
-                    self.boundaries.pop();
-                } else {
-                    self.vertices.push(q);
-                    self.boundaries.push(s);
-                    break;
-                }
-            }
-        }
-        if self.vertices.is_empty() {
-            out.fill(FAR);
-            return;
-        }
-        let mut k = 0;
-        for (x, slot) in out.iter_mut().enumerate() {
-            while k + 1 < self.vertices.len() && self.boundaries[k + 1] < x as f64 {
-                k += 1;
-            }
-            let v = self.vertices[k];
-            let dx = x as f64 - v as f64;
-            *slot = dx * dx + f[v];
-        }
-    }
-}
-
-/// Where the parabolas rooted at `v < q` intersect.
-fn intersection(f: &[f64], v: usize, q: usize) -> f64 {
-    let (vf, qf) = (v as f64, q as f64);
-    ((f[q] + qf * qf) - (f[v] + vf * vf)) / (2.0 * (qf - vf))
+    Region::from_mask(geometry, mask)
 }
 
 /// The occupied cells of a grid grown by `radius` metres: every cell whose centre lies within
@@ -227,7 +165,9 @@ pub fn inflate(
     thresholds: &Thresholds,
     radius: f64,
 ) -> Result<Region, Error> {
-    DistanceField::of_occupied(grid, thresholds).within(radius)
+    let occupied = thresholds.occupied_value();
+    let data = grid.data();
+    within_radius(*grid.geometry(), radius, |i| data[i] >= occupied)
 }
 
 /// nav2's cost of a lethal obstacle.

@@ -21,6 +21,7 @@
 //! flips rows on the way in and out.
 #![deny(missing_docs)]
 
+mod distance;
 mod error;
 pub mod fusion;
 mod geometry;

@@ -7,7 +7,7 @@ use fixedbitset::FixedBitSet;
 
 use crate::error::Error;
 use crate::geometry::{Cell, GridGeometry};
-use crate::inflate::DistanceField;
+use crate::inflate::within_radius;
 use crate::occupancy::{OccupancyGrid, Thresholds};
 
 /// A set of cells of one grid geometry.
@@ -239,12 +239,12 @@ impl Region {
     }
 
     /// The cells whose centre lies within `radius` metres of a cell of the region (exact
-    /// Euclidean distance between centres, see [`DistanceField`]).
+    /// Euclidean distance between centres, see [`crate::inflate::DistanceField`]).
     ///
     /// # Errors
     /// [`crate::ErrorKind::OutOfRange`] for a negative or non-finite radius.
     pub fn dilate(&self, radius: f64) -> Result<Region, Error> {
-        DistanceField::of_region(self).within(radius)
+        within_radius(self.geometry, radius, |i| self.mask.contains(i))
     }
 
     /// A bay's corridor: this region (the bay's interior) less every cell within `inflation`

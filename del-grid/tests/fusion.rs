@@ -161,3 +161,43 @@ fn mismatched_geometry_is_refused_naming_both() {
     let report = k.merge(own, &OccupancyGrid::free(f32_geometry)).unwrap();
     assert_eq!(report.newly_known, geometry().cell_count());
 }
+
+#[derive(Clone, Debug)]
+enum Update {
+    Merge(usize, OccupancyGrid),
+    Replace(usize, OccupancyGrid),
+}
+
+fn update() -> impl Strategy<Value = Update> {
+    prop_oneof![
+        3 => (0usize..3, grid()).prop_map(|(s, g)| Update::Merge(s, g)),
+        1 => (0usize..3, grid()).prop_map(|(s, g)| Update::Replace(s, g)),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// The incremental fused view and contradiction set agree with recomputing them from the
+    /// layers after any sequence of merges and replacements.
+    #[test]
+    fn incremental_state_matches_recomputation(updates in proptest::collection::vec(update(), 1..6)) {
+        let mut k = KnowledgeMap::new(geometry(), Thresholds::default());
+        let ids = [k.add_source("own"), k.add_source("west"), k.add_source("east")];
+        for u in &updates {
+            match u {
+                Update::Merge(s, g) => { k.merge(ids[*s], g).unwrap(); }
+                Update::Replace(s, g) => { k.replace(ids[*s], g).unwrap(); }
+            }
+        }
+        let layers: Vec<&OccupancyGrid> = ids.iter().map(|&id| k.layer(id).unwrap()).collect();
+        let t = Thresholds::default();
+        for i in 0..geometry().cell_count() {
+            let expected = layers.iter().fold(-1i8, |acc, l| del_grid::fusion::fuse_values(acc, l.data()[i]));
+            prop_assert_eq!(k.fused().data()[i], expected, "cell {}", i);
+            let states: Vec<_> = layers.iter().map(|l| t.classify(l.data()[i])).collect();
+            let contradictory = states.contains(&del_grid::CellState::Free) && states.contains(&del_grid::CellState::Occupied);
+            prop_assert_eq!(k.contradictions().cells.mask().contains(i), contradictory, "cell {}", i);
+        }
+    }
+}

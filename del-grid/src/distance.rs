@@ -1,0 +1,139 @@
+//! The exact squared Euclidean distance transform of Felzenszwalb and Huttenlocher, in integers.
+//!
+//! Felzenszwalb and Huttenlocher, "Distance Transforms of Sampled Functions" (Theory of
+//! Computing, 2012): the squared Euclidean distance transform is separable. Along each column the
+//! distance to the nearest obstacle is a step count (two sweeps over the rows, each contiguous in
+//! memory); along each row the squared distance is the lower envelope of the parabolas
+//! `(x − q)² + g(q)²`, built left to right in one pass. Distances here are between cell centres,
+//! in cells; squared distances are integers and are computed exactly.
+//!
+//! A *bound* limits the work to what inflation needs: column counts saturate just past it, and
+//! a parabola whose apex lies beyond it takes no part. Every cell within the bound of an
+//! obstacle still gets its exact distance (its nearest obstacle is at most the bound away along
+//! the column, so its parabola is kept); cells beyond it are reported as far.
+
+/// A column step count meaning "no obstacle within the bound in this column".
+pub(crate) const FAR_STEPS: u32 = u32::MAX;
+
+/// Per cell, the number of steps along its column to the nearest obstacle, or [`FAR_STEPS`] when
+/// that is more than `bound`.
+pub(crate) fn column_steps(
+    width: usize,
+    height: usize,
+    bound: u32,
+    is_obstacle: impl Fn(usize) -> bool,
+) -> Vec<u32> {
+    let saturate = |s: u32| if s > bound { FAR_STEPS } else { s };
+    let mut steps = vec![FAR_STEPS; width * height];
+    for x in 0..width {
+        steps[x] = if is_obstacle(x) { 0 } else { FAR_STEPS };
+    }
+    for y in 1..height {
+        let (above, rest) = steps.split_at_mut(y * width);
+        let above = &above[(y - 1) * width..];
+        let row = &mut rest[..width];
+        for (x, (cell, &previous)) in row.iter_mut().zip(above).enumerate() {
+            *cell = if is_obstacle(y * width + x) {
+                0
+            } else {
+                saturate(previous.saturating_add(1))
+            };
+        }
+    }
+    for y in (0..height.saturating_sub(1)).rev() {
+        let (row, below) = steps[y * width..(y + 2) * width].split_at_mut(width);
+        for (cell, &next) in row.iter_mut().zip(below.iter()) {
+            *cell = (*cell).min(saturate(next.saturating_add(1)));
+        }
+    }
+    steps
+}
+
+/// The lower envelope of one row's parabolas, reused from row to row.
+#[derive(Debug, Default)]
+pub(crate) struct LowerEnvelope {
+    apexes: Vec<(i64, i64)>,
+    boundaries: Vec<f64>,
+}
+
+impl LowerEnvelope {
+    /// Build the envelope of the parabolas `(x − q)² + steps[q]²` over the cells whose steps are
+    /// not [`FAR_STEPS`]. Returns whether any parabola was kept.
+    pub(crate) fn build(&mut self, steps: &[u32]) -> bool {
+        self.apexes.clear();
+        self.boundaries.clear();
+        for (q, &s) in steps.iter().enumerate() {
+            if s == FAR_STEPS {
+                continue;
+            }
+            let q = q as i64;
+            let fq = i64::from(s) * i64::from(s);
+            // Pop parabolas that the new one hides entirely.
+            while let Some(&(v, fv)) = self.apexes.last() {
+                let meet = ((fq + q * q) - (fv + v * v)) as f64 / (2 * (q - v)) as f64;
+                if meet <= *self.boundaries.last().expect("one boundary per apex") {
+                    self.apexes.pop();
+                    self.boundaries.pop();
+                } else {
+                    self.apexes.push((q, fq));
+                    self.boundaries.push(meet);
+                    break;
+                }
+            }
+            if self.apexes.is_empty() {
+                self.apexes.push((q, fq));
+                self.boundaries.push(f64::NEG_INFINITY);
+            }
+        }
+        !self.apexes.is_empty()
+    }
+
+    /// The first and last apex positions (the envelope must not be empty).
+    pub(crate) fn span(&self) -> (usize, usize) {
+        let first = self.apexes.first().expect("non-empty envelope").0;
+        let last = self.apexes.last().expect("non-empty envelope").0;
+        (first as usize, last as usize)
+    }
+
+    /// Call `visit(x, squared distance)` for each `x` of `range`, ascending.
+    pub(crate) fn evaluate(
+        &self,
+        range: std::ops::Range<usize>,
+        mut visit: impl FnMut(usize, u64),
+    ) {
+        let mut k = 0;
+        for x in range {
+            let xf = x as f64;
+            while k + 1 < self.apexes.len() && self.boundaries[k + 1] < xf {
+                k += 1;
+            }
+            let (v, fv) = self.apexes[k];
+            let dx = x as i64 - v;
+            visit(x, (dx * dx + fv) as u64);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn columns_saturate_past_the_bound() {
+        // One column of five cells, an obstacle at the bottom.
+        let steps = column_steps(1, 5, 2, |i| i == 0);
+        assert_eq!(steps, vec![0, 1, 2, FAR_STEPS, FAR_STEPS]);
+        let unbounded = column_steps(1, 5, u32::MAX - 1, |i| i == 4);
+        assert_eq!(unbounded, vec![4, 3, 2, 1, 0]);
+    }
+
+    #[test]
+    fn envelope_of_two_apexes() {
+        let mut envelope = LowerEnvelope::default();
+        assert!(!envelope.build(&[FAR_STEPS; 3]));
+        assert!(envelope.build(&[0, FAR_STEPS, FAR_STEPS, FAR_STEPS, 1]));
+        let mut values = Vec::new();
+        envelope.evaluate(0..5, |_, d| values.push(d));
+        assert_eq!(values, vec![0, 1, 4, 2, 1]);
+    }
+}
