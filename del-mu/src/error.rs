@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-/// What is wrong with the text handed to [`crate::parse`].
+/// What is wrong with the text handed to [`crate::parse()`].
 #[derive(Clone, PartialEq, Eq, Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ParseErrorKind {

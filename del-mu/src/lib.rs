@@ -6,7 +6,7 @@
 //!
 //! - [`MuFormula`] is the language (atoms over grid layers, ¬ over closed subformulas, ∧, ∨,
 //!   ◇ and □ over grid moves, μ and ν with nesting and alternation, K_a and D_G over the
-//!   worlds of a model), with a builder API, a text syntax ([`parse`]) and a printer.
+//!   worlds of a model), with a builder API, a text syntax ([`parse()`]) and a printer.
 //! - [`Domain`] holds the grid size, the model and the atoms: grid layers, per-world layers
 //!   and epistemic atoms (a del-core formula, one bit per world).
 //! - [`reference::evaluate`] is plain Kleene iteration, the oracle;

@@ -401,7 +401,7 @@ fn write_prec(f: &MuFormula, out: &mut fmt::Formatter<'_>, context: u8) -> fmt::
 }
 
 impl fmt::Display for MuFormula {
-    /// The text syntax of [`crate::parse`], with the fewest parentheses that read back as the
+    /// The text syntax of [`crate::parse()`], with the fewest parentheses that read back as the
     /// same tree.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write_prec(self, f, PREC_BINDER)
