@@ -25,8 +25,10 @@ pub(crate) fn column_steps(
 ) -> Vec<u32> {
     let saturate = |s: u32| if s > bound { FAR_STEPS } else { s };
     let mut steps = vec![FAR_STEPS; width * height];
-    for x in 0..width {
-        steps[x] = if is_obstacle(x) { 0 } else { FAR_STEPS };
+    for (x, cell) in steps[..width].iter_mut().enumerate() {
+        if is_obstacle(x) {
+            *cell = 0;
+        }
     }
     for y in 1..height {
         let (above, rest) = steps.split_at_mut(y * width);
@@ -88,28 +90,41 @@ impl LowerEnvelope {
         !self.apexes.is_empty()
     }
 
-    /// The first and last apex positions (the envelope must not be empty).
-    pub(crate) fn span(&self) -> (usize, usize) {
-        let first = self.apexes.first().expect("non-empty envelope").0;
-        let last = self.apexes.last().expect("non-empty envelope").0;
-        (first as usize, last as usize)
+    /// Call `visit(x, squared distance)` for each `x` of `0..width`, ascending.
+    pub(crate) fn evaluate(&self, width: usize, visit: impl FnMut(usize, u64)) {
+        self.evaluate_near(width, usize::MAX, visit);
     }
 
-    /// Call `visit(x, squared distance)` for each `x` of `range`, ascending.
-    pub(crate) fn evaluate(
+    /// Call `visit(x, squared distance)`, ascending, for each `x` of `0..width` that lies within
+    /// `reach` of the apex of the parabola that is lowest at `x`. A cell further from that apex
+    /// is further than `reach` from every obstacle, and is skipped.
+    pub(crate) fn evaluate_near(
         &self,
-        range: std::ops::Range<usize>,
+        width: usize,
+        reach: usize,
         mut visit: impl FnMut(usize, u64),
     ) {
-        let mut k = 0;
-        for x in range {
-            let xf = x as f64;
-            while k + 1 < self.apexes.len() && self.boundaries[k + 1] < xf {
-                k += 1;
+        let last = self.apexes.len() - 1;
+        for (k, &(v, fv)) in self.apexes.iter().enumerate() {
+            // Parabola k is lowest on (boundaries[k], boundaries[k + 1]]; a tie at a boundary
+            // gives the same value either way.
+            let lowest_from = if k == 0 {
+                0
+            } else {
+                (self.boundaries[k].floor() + 1.0).max(0.0) as usize
+            };
+            let lowest_to = if k == last {
+                width
+            } else {
+                ((self.boundaries[k + 1].floor() + 1.0).max(0.0) as usize).min(width)
+            };
+            let apex = v as usize;
+            let from = lowest_from.max(apex.saturating_sub(reach));
+            let to = lowest_to.min(apex.saturating_add(reach).saturating_add(1));
+            for x in from..to {
+                let dx = x as i64 - v;
+                visit(x, (dx * dx + fv) as u64);
             }
-            let (v, fv) = self.apexes[k];
-            let dx = x as i64 - v;
-            visit(x, (dx * dx + fv) as u64);
         }
     }
 }
@@ -133,7 +148,10 @@ mod tests {
         assert!(!envelope.build(&[FAR_STEPS; 3]));
         assert!(envelope.build(&[0, FAR_STEPS, FAR_STEPS, FAR_STEPS, 1]));
         let mut values = Vec::new();
-        envelope.evaluate(0..5, |_, d| values.push(d));
-        assert_eq!(values, vec![0, 1, 4, 2, 1]);
+        envelope.evaluate(5, |x, d| values.push((x, d)));
+        assert_eq!(values, vec![(0, 0), (1, 1), (2, 4), (3, 2), (4, 1)]);
+        let mut near = Vec::new();
+        envelope.evaluate_near(5, 1, |x, d| near.push((x, d)));
+        assert_eq!(near, vec![(0, 0), (1, 1), (3, 2), (4, 1)]);
     }
 }

@@ -25,15 +25,14 @@ impl SourceId {
     }
 }
 
-/// How confident a value is, as a key whose maximum is the fused value: unknown below
-/// everything, then the distance from 50; on a tie, the higher (more occupied) value wins, since
-/// no further observation removes an obstacle.
-fn confidence(value: i8) -> (i16, i8) {
-    if value < 0 {
-        (-1, value)
-    } else {
-        ((i16::from(value) - 50).abs(), value)
-    }
+/// How confident a value is, as a key whose maximum is the fused value: unknown (0) below
+/// everything, then twice the distance from 50; of two values equally far from 50 the higher
+/// (more occupied) one ranks above, since no further observation removes an obstacle. The key is
+/// injective on −1..=100 and computed without branches, so the fusion loops vectorise.
+fn confidence(value: i8) -> i16 {
+    let v = i16::from(value);
+    let known = i16::from(value >= 0);
+    known * (2 * (v - 50).abs() + i16::from(value > 50) + 1)
 }
 
 /// The fusion of two cell values: the more confident one (see the module documentation).
@@ -347,11 +346,10 @@ impl KnowledgeMap {
         let newly_known =
             mask_where_pair(before, &fused, |old, new| old == UNKNOWN && new != UNKNOWN);
         let changed = before.iter().zip(&fused).filter(|(a, b)| a != b).count();
-        let layer = OccupancyGrid::from_data(self.geometry, layer)
-            .expect("fused values of valid grids are valid");
+        // Fused values are values of valid grids, so they need no second validation.
+        let layer = OccupancyGrid::from_valid_data(self.geometry, layer);
         self.layers[source.index()] = Layer::new(layer, &self.thresholds);
-        self.fused = OccupancyGrid::from_data(self.geometry, fused)
-            .expect("fused values of valid grids are valid");
+        self.fused = OccupancyGrid::from_valid_data(self.geometry, fused);
         let contradictions = self.contradiction_mask(0..self.layers.len());
         let mut new_contradictions = contradictions.clone();
         new_contradictions.difference_with(&self.contradictions);
@@ -439,6 +437,15 @@ impl KnowledgeMap {
 mod tests {
     use super::*;
     use crate::geometry::Pose2;
+
+    #[test]
+    fn confidence_is_injective_and_orders_as_documented() {
+        let keys: std::collections::BTreeSet<i16> = (-1..=100).map(confidence).collect();
+        assert_eq!(keys.len(), 102);
+        assert_eq!(confidence(-1), 0);
+        assert!(confidence(100) > confidence(0) && confidence(0) > confidence(99));
+        assert!(confidence(60) > confidence(40) && confidence(40) > confidence(50));
+    }
 
     #[test]
     fn the_more_confident_reading_wins_and_occupied_breaks_ties() {

@@ -65,7 +65,7 @@ impl DistanceField {
             .zip(squared_cells.chunks_exact_mut(width))
         {
             if envelope.build(row) {
-                envelope.evaluate(0..width, |x, d| out[x] = d as f64);
+                envelope.evaluate(width, |x, d| out[x] = d as f64);
             }
         }
         DistanceField {
@@ -140,10 +140,7 @@ pub(crate) fn within_radius(
         if !envelope.build(row) {
             continue;
         }
-        let (first, last) = envelope.span();
-        let reach = bound as usize;
-        let range = first.saturating_sub(reach)..(last + reach + 1).min(width);
-        envelope.evaluate(range, |x, d| {
+        envelope.evaluate_near(width, bound as usize, |x, d| {
             if d <= limit {
                 mask.insert(y * width + x);
             }

@@ -177,6 +177,13 @@ impl OccupancyGrid {
         Ok(OccupancyGrid { geometry, data })
     }
 
+    /// A grid from data the crate has produced from valid grids (checked in debug builds only).
+    pub(crate) fn from_valid_data(geometry: GridGeometry, data: Vec<i8>) -> OccupancyGrid {
+        debug_assert_eq!(data.len(), geometry.cell_count());
+        debug_assert!(data.iter().all(|&v| is_valid(v)));
+        OccupancyGrid { geometry, data }
+    }
+
     /// A grid from row-major data given as a slice (copied); see [`Self::from_data`].
     ///
     /// # Errors
