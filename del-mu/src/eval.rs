@@ -168,10 +168,11 @@ impl Ctx {
         relations: Vec<WorldRelation>,
     ) -> Self {
         let offsets = layout.offsets(connectivity);
+        // Every cell of a grid of two or more cells has a neighbour in both connectivities.
         let mut square_vacuous = Planes::empty(&layout);
-        for g in interior.ones() {
-            if offsets.iter().all(|&o| !interior.contains(neighbour(g, o))) {
-                square_vacuous.insert(g);
+        if layout.width * layout.height == 1 {
+            for w in 0..layout.num_worlds {
+                square_vacuous.insert(layout.index(w, 0, 0));
             }
         }
         Self {
@@ -208,6 +209,17 @@ fn evaluate_ir(ir: &Ir, arena: &mut [Planes], ctx: &Ctx) -> Planes {
             } else {
                 value
             }
+        }
+        // Boolean combinations of constants are computed a word at a time.
+        Ir::Or(a, b) => {
+            let mut value = evaluate_ir(a, arena, ctx);
+            value.union_with(&evaluate_ir(b, arena, ctx));
+            value
+        }
+        Ir::And(a, b) => {
+            let mut value = evaluate_ir(a, arena, ctx);
+            value.intersect_with(&evaluate_ir(b, arena, ctx));
+            value
         }
         _ => {
             let mut solver = Solver::new(ir, None, &[], arena, ctx);

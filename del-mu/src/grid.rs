@@ -115,6 +115,11 @@ impl GridLayer {
         }
     }
 
+    /// The packed bits: cell (x, y) is bit `y · width + x`; bits past the last cell are zero.
+    pub(crate) fn words(&self) -> &[u64] {
+        &self.bits
+    }
+
     /// The number of true cells.
     #[must_use]
     pub fn count(&self) -> usize {

@@ -92,23 +92,32 @@ struct Lowerer<'d, 'm> {
     scope: Vec<(String, usize, bool)>,
     num_vars: usize,
     relations: Vec<WorldRelation>,
-    atoms: Vec<(String, Rc<Planes>, Rc<Planes>)>,
+    /// Atoms read so far, with their complement once a negation needed it.
+    atoms: Vec<(String, Rc<Planes>, Option<Rc<Planes>>)>,
 }
 
 impl Lowerer<'_, '_> {
     fn atom(&mut self, name: &str, negated: bool) -> Result<Rc<Planes>, MuError> {
-        if let Some((_, pos, neg)) = self.atoms.iter().find(|(n, _, _)| n == name) {
-            return Ok(if negated { neg.clone() } else { pos.clone() });
-        }
-        let planes = match self.domain.atom(name)? {
-            AtomValue::Uniform(layer) => Planes::from_layer(&self.layout, layer),
-            AtomValue::PerWorld(layers) => Planes::from_layers(&self.layout, layers),
-            AtomValue::WorldBits(bits) => Planes::from_world_bits(&self.layout, bits),
+        let i = match self.atoms.iter().position(|(n, _, _)| n == name) {
+            Some(i) => i,
+            None => {
+                let planes = match self.domain.atom(name)? {
+                    AtomValue::Uniform(layer) => Planes::from_layer(&self.layout, layer),
+                    AtomValue::PerWorld(layers) => Planes::from_layers(&self.layout, layers),
+                    AtomValue::WorldBits(bits) => Planes::from_world_bits(&self.layout, bits),
+                };
+                self.atoms.push((name.to_owned(), Rc::new(planes), None));
+                self.atoms.len() - 1
+            }
         };
-        let neg = Rc::new(planes.complement_within(&self.interior));
-        let pos = Rc::new(planes);
-        self.atoms.push((name.to_owned(), pos.clone(), neg.clone()));
-        Ok(if negated { neg } else { pos })
+        let (_, pos, neg) = &mut self.atoms[i];
+        if !negated {
+            return Ok(pos.clone());
+        }
+        let interior = &self.interior;
+        Ok(neg
+            .get_or_insert_with(|| Rc::new(pos.complement_within(interior)))
+            .clone())
     }
 
     fn relation(&mut self, agents: &[String]) -> Result<usize, MuError> {

@@ -67,48 +67,78 @@ impl Planes {
         }
     }
 
-    /// Every interior cell of every world.
-    pub fn interior(layout: &Layout) -> Self {
-        let mut p = Self::empty(layout);
+    /// The planes with `plane` (the words of one world) in each world where `in_world` holds.
+    fn replicated(layout: &Layout, plane: &[u64], mut in_world: impl FnMut(usize) -> bool) -> Self {
+        let mut words = Vec::with_capacity(layout.total_bits() / 64);
         for w in 0..layout.num_worlds {
-            for g in layout.world_cells(w) {
-                p.insert(g);
+            if in_world(w) {
+                words.extend_from_slice(plane);
+            } else {
+                words.resize(words.len() + plane.len(), 0);
             }
         }
-        p
+        Self { words }
+    }
+
+    /// One world's padded words with the rows of `row_bits(y, k)` (64 cells from column k of
+    /// row y, as bits) copied in, a u64 word at a time.
+    fn world_plane(layout: &Layout, mut row_bits: impl FnMut(usize, usize) -> u64) -> Vec<u64> {
+        let mut plane = vec![0u64; layout.plane_bits / 64];
+        for y in 0..layout.height {
+            let row_start = (y + 1) * layout.row_bits + 1;
+            for k in (0..layout.width).step_by(64) {
+                let len = (layout.width - k).min(64);
+                let bits = row_bits(y, k) & low_mask(len);
+                or_bits(&mut plane, row_start + k, bits);
+            }
+        }
+        plane
+    }
+
+    /// Every interior cell of every world.
+    pub fn interior(layout: &Layout) -> Self {
+        let plane = Self::world_plane(layout, |_, _| u64::MAX);
+        Self::replicated(layout, &plane, |_| true)
     }
 
     /// The planes of a layer that is the same in every world.
     pub fn from_layer(layout: &Layout, layer: &GridLayer) -> Self {
-        let mut p = Self::empty(layout);
-        for (x, y) in layer.cells() {
-            for w in 0..layout.num_worlds {
-                p.insert(layout.index(w, x, y));
-            }
-        }
-        p
+        let plane = Self::layer_plane(layout, layer);
+        Self::replicated(layout, &plane, |_| true)
+    }
+
+    fn layer_plane(layout: &Layout, layer: &GridLayer) -> Vec<u64> {
+        let words = layer.words();
+        Self::world_plane(layout, |y, k| read_bits(words, y * layout.width + k))
     }
 
     /// The planes of one layer per world.
     pub fn from_layers(layout: &Layout, layers: &[GridLayer]) -> Self {
-        let mut p = Self::empty(layout);
-        for (w, layer) in layers.iter().enumerate() {
-            for (x, y) in layer.cells() {
-                p.insert(layout.index(w, x, y));
-            }
+        let mut words = Vec::with_capacity(layout.total_bits() / 64);
+        for layer in layers {
+            words.extend(Self::layer_plane(layout, layer));
         }
-        p
+        Self { words }
     }
 
     /// Every interior cell of the worlds where `bits` is true.
     pub fn from_world_bits(layout: &Layout, bits: &[bool]) -> Self {
-        let mut p = Self::empty(layout);
-        for (w, _) in bits.iter().enumerate().filter(|(_, &b)| b) {
-            for g in layout.world_cells(w) {
-                p.insert(g);
-            }
+        let plane = Self::world_plane(layout, |_, _| u64::MAX);
+        Self::replicated(layout, &plane, |w| bits[w])
+    }
+
+    /// In-place union.
+    pub fn union_with(&mut self, other: &Planes) {
+        for (a, b) in self.words.iter_mut().zip(&other.words) {
+            *a |= b;
         }
-        p
+    }
+
+    /// In-place intersection.
+    pub fn intersect_with(&mut self, other: &Planes) {
+        for (a, b) in self.words.iter_mut().zip(&other.words) {
+            *a &= b;
+        }
     }
 
     #[inline]
@@ -159,6 +189,36 @@ impl Planes {
     }
 }
 
+/// The lowest `len` bits set (`len` ≤ 64).
+fn low_mask(len: usize) -> u64 {
+    if len >= 64 {
+        u64::MAX
+    } else {
+        (1u64 << len) - 1
+    }
+}
+
+/// The 64 bits of `words` from bit `start` (zeros past the end).
+fn read_bits(words: &[u64], start: usize) -> u64 {
+    let (i, shift) = (start / 64, start % 64);
+    let low = words.get(i).copied().unwrap_or(0) >> shift;
+    let high = if shift == 0 {
+        0
+    } else {
+        words.get(i + 1).copied().unwrap_or(0) << (64 - shift)
+    };
+    low | high
+}
+
+/// ORs `bits` into `words` from bit `start`.
+fn or_bits(words: &mut [u64], start: usize, bits: u64) {
+    let (i, shift) = (start / 64, start % 64);
+    words[i] |= bits << shift;
+    if shift != 0 && bits >> (64 - shift) != 0 {
+        words[i + 1] |= bits >> (64 - shift);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -175,5 +235,34 @@ mod tests {
         assert_eq!(p.ones().count(), 6);
         assert_eq!(p.complement_within(&interior).count(), 70 * 3 * 2 - 6);
         assert_eq!(layout.offsets(Connectivity::Four), [1, -1, 128, -128]);
+    }
+
+    #[test]
+    fn word_copies_agree_with_cell_by_cell_insertion() {
+        for (w, h) in [(1, 1), (63, 2), (64, 3), (65, 2), (130, 3), (310, 4)] {
+            let layout = Layout::new(w, h, 2);
+            let layer = GridLayer::from_fn(w, h, |x, y| (x * 7 + y * 3) % 5 < 2);
+            let mut expected = Planes::empty(&layout);
+            let mut interior = Planes::empty(&layout);
+            for world in 0..2 {
+                for y in 0..h {
+                    for x in 0..w {
+                        interior.insert(layout.index(world, x, y));
+                        if layer.get(x, y) {
+                            expected.insert(layout.index(world, x, y));
+                        }
+                    }
+                }
+            }
+            assert_eq!(Planes::from_layer(&layout, &layer), expected, "{w} x {h}");
+            assert_eq!(
+                Planes::from_layers(&layout, &[layer.clone(), layer.clone()]),
+                expected
+            );
+            assert_eq!(Planes::interior(&layout), interior);
+            let one = Planes::from_world_bits(&layout, &[false, true]);
+            assert_eq!(one.count(), w * h);
+            assert!(one.contains(layout.index(1, w - 1, h - 1)));
+        }
     }
 }
