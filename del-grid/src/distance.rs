@@ -12,22 +12,56 @@
 //! obstacle still gets its exact distance (its nearest obstacle is at most the bound away along
 //! the column, so its parabola is kept); cells beyond it are reported as far.
 
-/// A column step count meaning "no obstacle within the bound in this column".
-pub(crate) const FAR_STEPS: u32 = u32::MAX;
+/// A column step count: a small unsigned integer whose maximum means "no obstacle within the
+/// bound in this column". Bounded transforms with a small bound count in bytes, which quarters
+/// the memory the column sweeps move.
+pub(crate) trait StepCount: Copy + Ord + Send + Sync + 'static {
+    /// No obstacle within the bound.
+    const FAR: Self;
+    /// On an obstacle.
+    const ZERO: Self;
+    /// One step further, saturating at [`StepCount::FAR`].
+    fn next(self) -> Self;
+    /// The count as an integer.
+    fn get(self) -> i64;
+}
 
-/// Per cell, the number of steps along its column to the nearest obstacle, or [`FAR_STEPS`] when
-/// that is more than `bound`.
-pub(crate) fn column_steps(
+impl StepCount for u8 {
+    const FAR: u8 = u8::MAX;
+    const ZERO: u8 = 0;
+    fn next(self) -> u8 {
+        self.saturating_add(1)
+    }
+    fn get(self) -> i64 {
+        i64::from(self)
+    }
+}
+
+impl StepCount for u32 {
+    const FAR: u32 = u32::MAX;
+    const ZERO: u32 = 0;
+    fn next(self) -> u32 {
+        self.saturating_add(1)
+    }
+    fn get(self) -> i64 {
+        i64::from(self)
+    }
+}
+
+/// Per cell, the number of steps along its column to the nearest obstacle, or
+/// [`StepCount::FAR`] when that is more than `bound` (which must be below `FAR`).
+pub(crate) fn column_steps<S: StepCount>(
     width: usize,
     height: usize,
-    bound: u32,
+    bound: S,
     is_obstacle: impl Fn(usize) -> bool,
-) -> Vec<u32> {
-    let saturate = |s: u32| if s > bound { FAR_STEPS } else { s };
-    let mut steps = vec![FAR_STEPS; width * height];
+) -> Vec<S> {
+    debug_assert!(bound < S::FAR);
+    let saturate = |s: S| if s > bound { S::FAR } else { s };
+    let mut steps = vec![S::FAR; width * height];
     for (x, cell) in steps[..width].iter_mut().enumerate() {
         if is_obstacle(x) {
-            *cell = 0;
+            *cell = S::ZERO;
         }
     }
     for y in 1..height {
@@ -36,16 +70,16 @@ pub(crate) fn column_steps(
         let row = &mut rest[..width];
         for (x, (cell, &previous)) in row.iter_mut().zip(above).enumerate() {
             *cell = if is_obstacle(y * width + x) {
-                0
+                S::ZERO
             } else {
-                saturate(previous.saturating_add(1))
+                saturate(previous.next())
             };
         }
     }
     for y in (0..height.saturating_sub(1)).rev() {
         let (row, below) = steps[y * width..(y + 2) * width].split_at_mut(width);
         for (cell, &next) in row.iter_mut().zip(below.iter()) {
-            *cell = (*cell).min(saturate(next.saturating_add(1)));
+            *cell = (*cell).min(saturate(next.next()));
         }
     }
     steps
@@ -60,16 +94,16 @@ pub(crate) struct LowerEnvelope {
 
 impl LowerEnvelope {
     /// Build the envelope of the parabolas `(x − q)² + steps[q]²` over the cells whose steps are
-    /// not [`FAR_STEPS`]. Returns whether any parabola was kept.
-    pub(crate) fn build(&mut self, steps: &[u32]) -> bool {
+    /// not [`StepCount::FAR`]. Returns whether any parabola was kept.
+    pub(crate) fn build<S: StepCount>(&mut self, steps: &[S]) -> bool {
         self.apexes.clear();
         self.boundaries.clear();
         for (q, &s) in steps.iter().enumerate() {
-            if s == FAR_STEPS {
+            if s == S::FAR {
                 continue;
             }
             let q = q as i64;
-            let fq = i64::from(s) * i64::from(s);
+            let fq = s.get() * s.get();
             // Pop parabolas that the new one hides entirely.
             while let Some(&(v, fv)) = self.apexes.last() {
                 let meet = ((fq + q * q) - (fv + v * v)) as f64 / (2 * (q - v)) as f64;
@@ -136,8 +170,8 @@ mod tests {
     #[test]
     fn columns_saturate_past_the_bound() {
         // One column of five cells, an obstacle at the bottom.
-        let steps = column_steps(1, 5, 2, |i| i == 0);
-        assert_eq!(steps, vec![0, 1, 2, FAR_STEPS, FAR_STEPS]);
+        let steps = column_steps(1, 5, 2u8, |i| i == 0);
+        assert_eq!(steps, vec![0, 1, 2, u8::MAX, u8::MAX]);
         let unbounded = column_steps(1, 5, u32::MAX - 1, |i| i == 4);
         assert_eq!(unbounded, vec![4, 3, 2, 1, 0]);
     }
@@ -145,8 +179,8 @@ mod tests {
     #[test]
     fn envelope_of_two_apexes() {
         let mut envelope = LowerEnvelope::default();
-        assert!(!envelope.build(&[FAR_STEPS; 3]));
-        assert!(envelope.build(&[0, FAR_STEPS, FAR_STEPS, FAR_STEPS, 1]));
+        assert!(!envelope.build(&[u32::MAX; 3]));
+        assert!(envelope.build(&[0, u32::MAX, u32::MAX, u32::MAX, 1]));
         let mut values = Vec::new();
         envelope.evaluate(5, |x, d| values.push((x, d)));
         assert_eq!(values, vec![(0, 0), (1, 1), (2, 4), (3, 2), (4, 1)]);

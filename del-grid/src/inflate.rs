@@ -11,7 +11,7 @@
 
 use fixedbitset::FixedBitSet;
 
-use crate::distance::{column_steps, LowerEnvelope, FAR_STEPS};
+use crate::distance::{column_steps, LowerEnvelope, StepCount};
 use crate::error::Error;
 use crate::geometry::GridGeometry;
 use crate::occupancy::{OccupancyGrid, Thresholds, UNKNOWN};
@@ -57,7 +57,7 @@ impl DistanceField {
 
     fn of_mask(geometry: GridGeometry, is_obstacle: impl Fn(usize) -> bool) -> DistanceField {
         let width = geometry.width();
-        let steps = column_steps(width, geometry.height(), FAR_STEPS - 1, is_obstacle);
+        let steps = column_steps(width, geometry.height(), u32::MAX - 1, is_obstacle);
         let mut squared_cells = vec![f64::INFINITY; geometry.cell_count()];
         let mut envelope = LowerEnvelope::default();
         for (row, out) in steps
@@ -131,22 +131,38 @@ pub(crate) fn within_radius(
     let limit = squared_radius_cells(radius, geometry.resolution())?;
     // Squared distances are integers: the largest admitted is floor(limit).
     let limit = limit.floor().min(u64::MAX as f64) as u64;
-    let bound = ((limit as f64).sqrt().floor() as u64).min(u64::from(FAR_STEPS - 1)) as u32;
+    let bound = ((limit as f64).sqrt().floor() as u64).min(u64::from(u32::MAX - 1)) as u32;
+    let mask = match u8::try_from(bound) {
+        Ok(small) if small < u8::MAX => {
+            mask_within(geometry, small, bound as usize, limit, is_obstacle)
+        }
+        _ => mask_within(geometry, bound, bound as usize, limit, is_obstacle),
+    };
+    Region::from_mask(geometry, mask)
+}
+
+/// The mask of [`within_radius`], counting column steps in `S`.
+fn mask_within<S: StepCount>(
+    geometry: GridGeometry,
+    bound: S,
+    reach: usize,
+    limit: u64,
+    is_obstacle: impl Fn(usize) -> bool,
+) -> FixedBitSet {
     let width = geometry.width();
     let steps = column_steps(width, geometry.height(), bound, is_obstacle);
     let mut mask = FixedBitSet::with_capacity(geometry.cell_count());
     let mut envelope = LowerEnvelope::default();
     for (y, row) in steps.chunks_exact(width).enumerate() {
-        if !envelope.build(row) {
-            continue;
+        if envelope.build(row) {
+            envelope.evaluate_near(width, reach, |x, d| {
+                if d <= limit {
+                    mask.insert(y * width + x);
+                }
+            });
         }
-        envelope.evaluate_near(width, bound as usize, |x, d| {
-            if d <= limit {
-                mask.insert(y * width + x);
-            }
-        });
     }
-    Region::from_mask(geometry, mask)
+    mask
 }
 
 /// The occupied cells of a grid grown by `radius` metres: every cell whose centre lies within
@@ -304,6 +320,23 @@ mod tests {
         .unwrap_err()
         .to_string()
         .contains("inflation_radius"));
+    }
+
+    #[test]
+    fn wide_radii_count_steps_in_u32_and_agree_with_the_full_field() {
+        // 3 m at 0.01 m is 300 cells: past what a byte can count.
+        let g = GridGeometry::new(Pose2::default(), 0.01, 400, 5).unwrap();
+        let mut grid = OccupancyGrid::free(g);
+        grid.set(Cell::new(17, 2), 100).unwrap();
+        grid.set(Cell::new(390, 0), 100).unwrap();
+        let t = Thresholds::default();
+        for radius in [0.5, 2.54, 2.55, 3.0] {
+            let full = DistanceField::of_occupied(&grid, &t)
+                .within(radius)
+                .unwrap();
+            assert_eq!(inflate(&grid, &t, radius).unwrap(), full, "radius {radius}");
+        }
+        assert_eq!(inflate(&grid, &t, 3.0).unwrap().len(), 400 * 5);
     }
 
     #[test]
