@@ -92,6 +92,16 @@ pub enum DiagnosticKind {
     /// A modality where only propositional formulas are allowed (a list-comprehension
     /// condition).
     ModalityNotAllowed,
+    /// A list-comprehension condition that cannot be decided when grounding: it uses a
+    /// predicate that is not a fact.
+    NonStaticCondition,
+    /// An initial state with no world, or no designated world, or too many valuations to
+    /// enumerate.
+    InconsistentInitialState,
+    /// When grounding an action, an agent gets no observability type, or two different ones.
+    ObservabilityConflict,
+    /// `del-core` rejected a ground model (the message says why).
+    ModelConstruction,
     /// The task declares no agent.
     NoAgents,
     /// A required section (`:init`, `:goal`, …) is missing.

@@ -26,6 +26,7 @@
 
 pub mod ast;
 mod diagnostics;
+pub mod ground;
 pub mod lexer;
 mod parser;
 mod source;

@@ -1,0 +1,153 @@
+//! The grounder: turns a checked EPDDL task into `del-core` values — the vocabulary (agents
+//! and every ground atom, facts included), the initial Kripke model, one event model per
+//! ground action, and the goal formula.
+//!
+//! Semantics follow plank, the competition's reference toolkit: ground actions are the
+//! parameter assignments that satisfy the action's `|` condition (decided from facts and
+//! equality); effects on one atom combine as described at [`Grounding::actions`]; conditional
+//! observability is resolved at the designated worlds of the state (del-core's default
+//! [`del_core::ObservabilitySemantics::AtDesignated`]).
+
+mod actions;
+mod formulas;
+mod init;
+mod universe;
+
+use std::sync::Arc;
+
+use del_core::{AtomId, EventModel, Formula, KripkeModel, Vocabulary};
+use fixedbitset::FixedBitSet;
+use rustc_hash::FxHashMap;
+
+use super::ast::InitialState;
+use super::diagnostics::{Diagnostic, DiagnosticKind};
+use super::task::LoadedTask;
+use actions::ActionContext;
+use formulas::Grounder;
+pub use init::MAX_FREE_ATOMS;
+use universe::Universe;
+
+/// A ground planning task.
+#[derive(Debug, Clone)]
+pub struct Grounding {
+    /// The domain's name.
+    pub domain: String,
+    /// The problem's name.
+    pub problem: String,
+    /// Agents (every entity of type `agent`, constants first) and ground atoms (every instance
+    /// of every predicate over type-compatible entities, facts included, in predicate
+    /// declaration order).
+    pub vocab: Arc<Vocabulary>,
+    /// Whether each atom is an instance of a `:fact` predicate.
+    pub is_fact: Vec<bool>,
+    /// The fact atoms that `:facts-init` makes true (they hold in every world).
+    pub true_facts: Vec<AtomId>,
+    /// The initial state.
+    pub initial: KripkeModel,
+    /// One event model per ground action, named like plank (`move_b3_c2_b4`). An atom changed
+    /// by effects with positive conditions P and negative ones N gets P ∨ (p ∧ ¬N), or P alone
+    /// when N is empty, as in plank.
+    pub actions: Vec<Arc<EventModel>>,
+    /// The goal.
+    pub goal: Formula,
+}
+
+/// Grounds a loaded task that has a problem and no errors.
+///
+/// # Errors
+///
+/// A diagnostic when the task has errors or no problem, when a list-comprehension condition
+/// is not static, when the initial theory is inconsistent or leaves more than
+/// [`MAX_FREE_ATOMS`] atoms free, or when `del-core` rejects a model.
+///
+/// # Complexity
+///
+/// Linear in the number of ground atoms, ground actions and the size of their formulas, plus
+/// the enumeration of the initial theory's valuations.
+pub fn ground(loaded: &LoadedTask) -> Result<Grounding, Diagnostic> {
+    let task = &loaded.task;
+    let domain = &task.domain;
+    let anchor = domain.name.as_ref().map(|n| n.span);
+    let refuse = |message: &str| {
+        let span = anchor.expect("a parsed domain has a name");
+        Diagnostic::error(DiagnosticKind::MissingSection, span, message.to_string())
+    };
+    if loaded.checked.has_errors() {
+        return Err(refuse("the task has errors; fix them before grounding"));
+    }
+    let Some(problem) = &task.problem else {
+        return Err(refuse("grounding needs a problem"));
+    };
+    let (Some(init), Some(goal)) = (&problem.init, &problem.goal) else {
+        return Err(refuse("the problem has no initial state or no goal"));
+    };
+    let mut universe = Universe::new(&loaded.checked, domain, problem);
+    let vocab = build_vocabulary(&universe, anchor.expect("named domain"))?;
+    let mut facts = FixedBitSet::with_capacity(universe.atom_list.len());
+    let mut grounder_facts = Vec::new();
+    for atom in &problem.facts {
+        let args = atom
+            .args
+            .iter()
+            .map(|t| universe.by_name[t.name().text.as_str()])
+            .collect();
+        let index = universe.atoms[&(atom.predicate.text.as_str(), args)];
+        facts.insert(index);
+        grounder_facts.push(AtomId::new(index));
+    }
+    let is_fact = universe.atom_is_fact.clone();
+    let mut g = Grounder::new(&mut universe, facts);
+    let initial = match init {
+        InitialState::Explicit(state) => g.explicit_state(state, &vocab)?,
+        InitialState::Theory(theory, span) => g.theory_state(theory, *span, &vocab)?,
+    };
+    let cx = ActionContext {
+        events: domain
+            .events
+            .iter()
+            .map(|e| (e.name.text.as_str(), e))
+            .collect(),
+        action_types: task
+            .libraries
+            .iter()
+            .flat_map(|l| &l.action_types)
+            .map(|t| (t.name.text.as_str(), t))
+            .collect::<FxHashMap<_, _>>(),
+        vocab: vocab.clone(),
+    };
+    let mut actions = Vec::new();
+    for action in &domain.actions {
+        g.ground_action(action, &cx, &mut actions)?;
+    }
+    let goal = g.formula(goal)?;
+    let name = |n: &Option<super::ast::Name>| n.as_ref().map_or(String::new(), |n| n.text.clone());
+    Ok(Grounding {
+        domain: name(&domain.name),
+        problem: name(&problem.name),
+        vocab,
+        is_fact,
+        true_facts: grounder_facts,
+        initial,
+        actions,
+        goal,
+    })
+}
+
+fn build_vocabulary(u: &Universe<'_>, span: super::Span) -> Result<Arc<Vocabulary>, Diagnostic> {
+    let fail = |e: del_core::VocabError| {
+        Diagnostic::error(
+            DiagnosticKind::ModelConstruction,
+            span,
+            format!("cannot build the vocabulary: {e}"),
+        )
+    };
+    let mut vocab = Vocabulary::new();
+    for &a in &u.agents {
+        vocab.add_agent(u.names[a as usize]).map_err(fail)?;
+    }
+    for (pred, args) in &u.atom_list {
+        let names: Vec<&str> = args.iter().map(|&a| u.names[a as usize]).collect();
+        vocab.add_atom(pred, &names).map_err(fail)?;
+    }
+    Ok(Arc::new(vocab))
+}
