@@ -290,17 +290,23 @@ impl KnowledgeMap {
     pub fn merge(&mut self, source: SourceId, grid: &OccupancyGrid) -> Result<FusionReport, Error> {
         self.check_source(source)?;
         self.geometry.check_same(grid.geometry())?;
+        let layer: Vec<i8> = self.layers[source.index()]
+            .grid
+            .data()
+            .iter()
+            .zip(grid.data())
+            .map(|(&old, &incoming)| fuse_values(old, incoming))
+            .collect();
         // Merging only raises a layer in the order of confidence, so the fused view (the maximum
-        // over the layers) is the maximum of the old view and the new layer: one pass computes
-        // both.
-        let cells = self.geometry.cell_count();
-        let (mut layer, mut fused) = (Vec::with_capacity(cells), Vec::with_capacity(cells));
-        let old_layer = self.layers[source.index()].grid.data();
-        for ((&old, &incoming), &view) in old_layer.iter().zip(grid.data()).zip(self.fused.data()) {
-            let merged = fuse_values(old, incoming);
-            layer.push(merged);
-            fused.push(fuse_values(view, merged));
-        }
+        // over the layers) is the maximum of the old view and the new layer. Two separate passes
+        // vectorise; one pass pushing into both vectors measured slower.
+        let fused: Vec<i8> = self
+            .fused
+            .data()
+            .iter()
+            .zip(&layer)
+            .map(|(&f, &l)| fuse_values(f, l))
+            .collect();
         Ok(self.install(source, layer, fused))
     }
 
