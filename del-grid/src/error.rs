@@ -77,7 +77,7 @@ pub enum ErrorKind {
     /// A source id that the knowledge map does not hold.
     UnknownSource {
         /// The raw id.
-        id: u16,
+        id: u32,
         /// How many sources the map holds.
         sources: usize,
     },

@@ -16,12 +16,12 @@ use crate::region::Region;
 /// A source of a knowledge map (the robot's own map, or a robot it hears from).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[repr(transparent)]
-pub struct SourceId(u16);
+pub struct SourceId(u32);
 
 impl SourceId {
     /// The position of the source, in the order sources were added.
     pub fn index(self) -> usize {
-        usize::from(self.0)
+        self.0 as usize
     }
 }
 
@@ -183,15 +183,14 @@ impl KnowledgeMap {
     }
 
     /// Add a source with an empty (unknown) layer. Adding a name twice returns its existing id.
-    ///
-    /// # Panics
-    /// Beyond 65 536 sources.
     pub fn add_source(&mut self, name: impl Into<String>) -> SourceId {
         let name = name.into();
         if let Some(id) = self.source_id(&name) {
             return id;
         }
-        let id = SourceId(u16::try_from(self.names.len()).expect("at most 65536 sources"));
+        // Each source holds a layer of at least one byte per cell and a name, so memory runs out
+        // long before 2^32 sources.
+        let id = SourceId(u32::try_from(self.names.len()).expect("fewer than 2^32 sources"));
         self.names.push(name);
         self.layers.push(Layer::new(
             OccupancyGrid::unknown(self.geometry),
@@ -205,7 +204,7 @@ impl KnowledgeMap {
         self.names
             .iter()
             .position(|n| n == name)
-            .map(|i| SourceId(i as u16))
+            .map(|i| SourceId(i as u32))
     }
 
     /// The name of a source.
@@ -222,7 +221,7 @@ impl KnowledgeMap {
         self.names
             .iter()
             .enumerate()
-            .map(|(i, n)| (SourceId(i as u16), n.as_str()))
+            .map(|(i, n)| (SourceId(i as u32), n.as_str()))
     }
 
     /// Add a named region in which fusions count newly known cells and contradictions; returns
@@ -428,7 +427,7 @@ impl KnowledgeMap {
                 self.layers
                     .iter()
                     .position(|l| l.grid.data()[i] == fused)
-                    .map(|s| SourceId(s as u16))
+                    .map(|s| SourceId(s as u32))
             })
             .collect()
     }

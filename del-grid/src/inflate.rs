@@ -38,7 +38,7 @@ impl DistanceField {
     /// let obstacle = Region::from_cells(geometry, [Cell::new(0, 0)])?;
     /// let field = DistanceField::of_region(&obstacle);
     /// assert_eq!(field.squared_cells()[geometry.index(Cell::new(3, 4)).unwrap()], 25.0);
-    /// assert_eq!(field.distance(geometry.index(Cell::new(3, 4)).unwrap()), 2.5);
+    /// assert_eq!(field.distance(geometry.index(Cell::new(3, 4)).unwrap()), Some(2.5));
     /// # Ok::<(), del_grid::Error>(())
     /// ```
     pub fn of_region(obstacles: &Region) -> DistanceField {
@@ -84,12 +84,12 @@ impl DistanceField {
         &self.squared_cells
     }
 
-    /// The distance in metres from the centre of the cell at `index` to the nearest obstacle.
-    ///
-    /// # Panics
-    /// If `index` is not below the number of cells.
-    pub fn distance(&self, index: usize) -> f64 {
-        self.squared_cells[index].sqrt() * self.geometry.resolution()
+    /// The distance in metres from the centre of the cell at `index` to the nearest obstacle
+    /// (+∞ with no obstacle), or `None` past the last cell.
+    pub fn distance(&self, index: usize) -> Option<f64> {
+        self.squared_cells
+            .get(index)
+            .map(|d| d.sqrt() * self.geometry.resolution())
     }
 
     /// The cells whose centre lies within `radius` metres of an obstacle centre (obstacles

@@ -371,6 +371,17 @@ pub struct RegionReading {
     pub occupied: usize,
 }
 
+impl RegionReading {
+    /// The counts in words, naming the region: `describe("corridor")` gives
+    /// "168 of 578 corridor cells observed, 37 occupied".
+    pub fn describe(&self, noun: &str) -> String {
+        format!(
+            "{} of {} {noun} cells observed, {} occupied",
+            self.observed, self.cells, self.occupied
+        )
+    }
+}
+
 impl fmt::Display for RegionReading {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(

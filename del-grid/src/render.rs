@@ -31,6 +31,9 @@ pub const SOURCE_PALETTE: [Rgb; 8] = [
     [188, 189, 34],
 ];
 
+/// The largest picture [`RgbImage::scaled`] draws: 2^28 pixels (768 MiB of RGB).
+const MAX_PIXELS: usize = 1 << 28;
+
 /// An 8-bit RGB image, rows top to bottom.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct RgbImage {
@@ -40,8 +43,8 @@ pub struct RgbImage {
 }
 
 impl RgbImage {
-    /// An image filled with one colour.
-    pub fn filled(width: usize, height: usize, colour: Rgb) -> RgbImage {
+    /// An image filled with one colour (sizes come from grids, whose cell counts are bounded).
+    pub(crate) fn filled(width: usize, height: usize, colour: Rgb) -> RgbImage {
         RgbImage {
             width,
             height,
@@ -80,8 +83,21 @@ impl RgbImage {
     }
 
     /// The image with each pixel drawn as a `factor × factor` block (a factor of 0 counts as 1).
-    pub fn scaled(&self, factor: usize) -> RgbImage {
+    ///
+    /// # Errors
+    /// [`ErrorKind::OutOfRange`] naming `scale` when the result would exceed 2^28 pixels.
+    pub fn scaled(&self, factor: usize) -> Result<RgbImage, Error> {
         let factor = factor.max(1);
+        let pixels = (self.width * self.height)
+            .checked_mul(factor)
+            .and_then(|n| n.checked_mul(factor));
+        if pixels.is_none_or(|n| n > MAX_PIXELS) {
+            return Err(Error::out_of_range(
+                "scale",
+                factor,
+                "at most 2^28 pixels in the picture",
+            ));
+        }
         let mut out = RgbImage::filled(self.width * factor, self.height * factor, [0, 0, 0]);
         for y in 0..out.height {
             for x in 0..out.width {
@@ -91,7 +107,7 @@ impl RgbImage {
                 out.put(x, y, colour);
             }
         }
-        out
+        Ok(out)
     }
 
     /// The PNG encoding.
@@ -239,7 +255,8 @@ fn mix(a: Rgb, b: Rgb, t: f64) -> Rgb {
 /// beneath: the colour bar from the first stage to the last, labelled with both.
 ///
 /// # Errors
-/// [`ErrorKind::DataLength`] if `stages` does not have one entry per cell.
+/// [`ErrorKind::DataLength`] if `stages` does not have one entry per cell, or as
+/// [`RgbImage::scaled`] for a scale too large.
 pub fn stage_heat_map(
     geometry: &GridGeometry,
     stages: &[u32],
@@ -260,7 +277,7 @@ pub fn stage_heat_map(
         s if s == never => NEVER_COLOUR,
         s => scale_colour(f64::from(s - first) / span),
     })
-    .scaled(scale);
+    .scaled(scale)?;
     if first > last {
         return Ok(map);
     }

@@ -263,3 +263,46 @@ fn raw_pixels_that_are_not_values_are_refused() {
         "{message}"
     );
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// Any bytes at all: an error or an image, never a panic.
+    #[test]
+    fn arbitrary_bytes_never_panic_the_pgm_reader(bytes in proptest::collection::vec(any::<u8>(), 0..64)) {
+        let _ = mapfile::parse_pgm(&bytes, Path::new("fuzz.pgm"));
+        let mut headed = b"P5 3 2 255\n".to_vec();
+        headed.extend_from_slice(&bytes);
+        let _ = mapfile::parse_pgm(&headed, Path::new("fuzz.pgm"));
+        let mut plain = b"P2 2 2 255 ".to_vec();
+        plain.extend_from_slice(&bytes);
+        let _ = mapfile::parse_pgm(&plain, Path::new("fuzz.pgm"));
+    }
+
+    /// Any text, and any single-line corruption of a good file: an error or metadata, never a
+    /// panic; an error always names the file and a line.
+    #[test]
+    fn arbitrary_text_never_panics_the_yaml_reader(
+        text in "\\PC{0,80}",
+        line in 0usize..7,
+        replacement in "[ -~]{0,24}",
+    ) {
+        let _ = mapfile::parse_metadata(&text, Path::new("fuzz.yaml"));
+        let mut lines: Vec<&str> = GOOD_YAML.lines().collect();
+        lines[line] = &replacement;
+        let corrupted = lines.join("\n");
+        if let Err(e) = mapfile::parse_metadata(&corrupted, Path::new("fuzz.yaml")) {
+            let is_yaml_error = matches!(e.kind(), ErrorKind::Yaml { .. });
+            prop_assert!(is_yaml_error, "{:?}", e);
+            prop_assert!(e.to_string().starts_with("fuzz.yaml:"), "{}", e);
+        }
+    }
+}
+
+#[test]
+fn a_huge_plain_header_does_not_reserve_memory_it_cannot_fill() {
+    let message = mapfile::parse_pgm(b"P2 60000 60000 255\n0 0 0", Path::new("big.pgm"))
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("file ends before the sample"), "{message}");
+}

@@ -58,7 +58,7 @@ fn provenance_colours_each_cell_by_its_source() {
     )
     .unwrap();
     assert_eq!(image.pixel(2, 0), Some([255, 0, 0]));
-    let (w, h, _) = decode(&image.scaled(4).encode_png().unwrap());
+    let (w, h, _) = decode(&image.scaled(4).unwrap().encode_png().unwrap());
     assert_eq!((w, h), (12, 4));
 }
 

@@ -150,7 +150,8 @@ pub fn parse_pgm(bytes: &[u8], file: &Path) -> Result<Pgm, Error> {
         }
         samples.to_vec()
     } else {
-        let mut pixels = Vec::with_capacity(count);
+        // Each plain sample takes at least two bytes, so the file bounds what to reserve.
+        let mut pixels = Vec::with_capacity(count.min(bytes.len() / 2 + 1));
         for _ in 0..count {
             let offset = header.position;
             let sample = header.number("sample")?;

@@ -127,7 +127,9 @@ pub fn parse_metadata(text: &str, file: &Path) -> Result<MapMetadata, Error> {
         let key = content[..colon].trim();
         let after = &content[colon + 1..];
         let value = after.trim();
-        let column = colon + 2 + (after.len() - after.trim_start().len());
+        // Columns count characters, not bytes, from 1.
+        let value_start = colon + 1 + (after.len() - after.trim_start().len());
+        let column = content[..value_start].chars().count() + 1;
         let Some(slot) = KEYS.iter().position(|&k| k == key) else {
             continue;
         };
@@ -367,6 +369,18 @@ mod tests {
         );
         let text = SAVED.replace("resolution: 0.050", "resolution: .inf");
         assert!(parse_metadata(&text, Path::new("m.yaml")).is_err());
+    }
+
+    #[test]
+    fn columns_count_characters() {
+        let text = SAVED.replace("image: map.pgm", "image: carte-é.pgm\nmodé: x");
+        assert!(parse_metadata(&text, Path::new("m.yaml")).is_ok());
+        let text = SAVED.replace("resolution: 0.050", "resolution:  «0.05»");
+        let e = parse_metadata(&text, Path::new("m.yaml")).unwrap_err();
+        assert!(
+            e.to_string().starts_with("m.yaml:3:14: field `resolution`"),
+            "{e}"
+        );
     }
 
     #[test]
