@@ -203,7 +203,7 @@ impl KripkeModel {
     }
 
     /// {w : ⋂_{a∈G} R_a(w) ⊆ s}.
-    fn distributed_box(&self, group: &[AgentId], s: &WorldSet) -> WorldSet {
+    pub(crate) fn distributed_box(&self, group: &[AgentId], s: &WorldSet) -> WorldSet {
         WorldSet::from_ids(
             self.num_worlds(),
             self.worlds().filter(|&w| {
@@ -216,26 +216,34 @@ impl KripkeModel {
 
     /// The worlds from which every path of one or more steps through the members' relations
     /// stays inside `s`: the complement of the worlds that reach a world outside `s`.
-    fn common_box(&self, group: &[AgentId], s: &WorldSet) -> WorldSet {
-        let n = self.num_worlds();
+    pub(crate) fn common_box(&self, group: &[AgentId], s: &WorldSet) -> WorldSet {
+        let mut outside = s.clone();
+        outside.complement();
+        let mut reaches_outside = self.backward_closure(group, &mut outside);
+        reaches_outside.complement();
+        reaches_outside
+    }
+
+    /// The worlds that reach a world of `targets` in one or more steps of the members'
+    /// relations. On return `targets` also holds every such world (the worlds that reach a
+    /// target in zero or more steps).
+    ///
+    /// # Complexity
+    ///
+    /// O(|W| + Σ_{a∈G} |R_a|): one backward traversal.
+    pub(crate) fn backward_closure(&self, group: &[AgentId], targets: &mut WorldSet) -> WorldSet {
         let predecessors = self.union_predecessors(group);
-        let mut reaches_bad = WorldSet::empty(n);
-        let mut expanded = WorldSet::empty(n);
-        let mut stack: Vec<WorldId> = Vec::new();
-        for w in self.worlds().filter(|&w| !s.contains(w)) {
-            expanded.insert(w);
-            stack.push(w);
-        }
+        let mut reaches = WorldSet::empty(self.num_worlds());
+        let mut stack: Vec<WorldId> = targets.iter().collect();
         while let Some(v) = stack.pop() {
             for &u in &predecessors[v.index()] {
-                reaches_bad.insert(u);
-                if expanded.insert(u) {
+                reaches.insert(u);
+                if targets.insert(u) {
                     stack.push(u);
                 }
             }
         }
-        reaches_bad.complement();
-        reaches_bad
+        reaches
     }
 
     /// For each world, the worlds that reach it in one step of some member's relation.

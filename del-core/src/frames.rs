@@ -297,119 +297,192 @@ impl KripkeModel {
     }
 }
 
-/// The formula that holds exactly where `formula` holds without relying on an empty
-/// relation: every knowledge modality in a positive position is strengthened to demand that
-/// its agents consider some world possible (K_a ψ becomes K_a ψ ∧ ¬K_a ⊥, D_G ψ becomes
-/// D_G ψ ∧ ¬D_G ⊥, and C_G ψ also demands it along every path). Modalities in negative positions
-/// are left alone: there an empty relation makes ¬K_a ψ false, which is never an advantage.
-/// Connectives of mixed polarity (↔, oneof, Kw) are expanded first.
-///
-/// A precondition that holds at a world but whose strict form does not is satisfied only
-/// vacuously there: the defect of the report's Section 5.
-#[must_use]
-pub fn strict_form(vocab: &crate::Vocabulary, formula: &Formula) -> Formula {
-    strict(vocab.num_agents(), formula, true)
-}
-
-fn not_empty(agent: AgentId) -> Formula {
-    Formula::not(Formula::knows(agent, Formula::False))
-}
-
-fn strict(num_agents: usize, formula: &Formula, positive: bool) -> Formula {
-    let same = |f: &Formula| strict(num_agents, f, positive);
-    let flip = |f: &Formula| strict(num_agents, f, !positive);
-    match formula {
-        Formula::True | Formula::False | Formula::Atom(_) => formula.clone(),
-        Formula::Not(f) => Formula::not(flip(f)),
-        Formula::And(fs) => Formula::And(fs.iter().map(same).collect()),
-        Formula::Or(fs) => Formula::Or(fs.iter().map(same).collect()),
-        Formula::Implies(a, b) => Formula::implies(flip(a), same(b)),
-        Formula::Iff(a, b) => Formula::and([
-            Formula::implies(flip(a), same(b)),
-            Formula::implies(flip(b), same(a)),
-        ]),
-        Formula::OneOf(fs) => Formula::or((0..fs.len()).map(|i| {
-            Formula::and(fs.iter().enumerate().map(|(j, f)| {
-                if i == j {
-                    same(f)
-                } else {
-                    Formula::not(flip(f))
-                }
-            }))
-        })),
-        Formula::Knows(a, f) => guard(positive, &[*a], Formula::knows(*a, same(f))),
-        Formula::KnowsWhether(a, f) => guard(
-            positive,
-            &[*a],
-            Formula::or([
-                Formula::knows(*a, same(f)),
-                Formula::knows(*a, Formula::not(flip(f))),
-            ]),
-        ),
-        Formula::Everybody(g, f) => guard(
-            positive,
-            &g.members(num_agents),
-            Formula::everybody(g.clone(), same(f)),
-        ),
-        Formula::Distributed(g, f) => {
-            let body = Formula::distributed(g.clone(), same(f));
-            if positive {
-                Formula::and([
-                    body,
-                    Formula::not(Formula::distributed(g.clone(), Formula::False)),
-                ])
-            } else {
-                body
-            }
-        }
-        Formula::Common(g, f) => {
-            let body = Formula::common(g.clone(), same(f));
-            if positive {
-                let members = g.members(num_agents);
-                let serial = Formula::and(members.iter().map(|&a| not_empty(a)));
-                Formula::and([body, serial.clone(), Formula::common(g.clone(), serial)])
-            } else {
-                body
-            }
-        }
-        Formula::After {
-            action,
-            event,
-            body,
-        } => Formula::after(action.clone(), *event, same(body)),
-        Formula::Announce(announced, body) => Formula::announce((**announced).clone(), same(body)),
-    }
-}
-
-fn guard(positive: bool, agents: &[AgentId], body: Formula) -> Formula {
-    if positive {
-        Formula::and(std::iter::once(body).chain(agents.iter().map(|&a| not_empty(a))))
-    } else {
-        body
-    }
+/// What a knowledge modality in a positive position demands of its agents' relation at the
+/// world where it is evaluated, in a guarded evaluation.
+#[derive(Copy, Clone, PartialEq, Eq, Debug)]
+pub enum Guard {
+    /// The agent considers some world possible: knowledge is not vacuous.
+    Serial,
+    /// The agent considers some world possible *and* what it knows is true at the world:
+    /// K_a ψ is read as K_a ψ ∧ ¬K_a ⊥ ∧ ψ, the truth axiom enforced where the knowledge is
+    /// used. An agent that is wrong about what happened (an oblivious agent after a private
+    /// action) still acts on what it knows truly; an agent whose "knowledge" is false at the
+    /// world, or empty, does not.
+    Truthful,
 }
 
 impl KripkeModel {
-    /// The worlds where `formula` holds without relying on an empty relation (the extension of
-    /// its [`strict_form`]).
+    /// The extension of `formula` when every knowledge modality in a positive position also
+    /// demands `guard` of its agents at the world where it is evaluated (K_a ψ at w needs
+    /// R_a(w) non-empty, or w ∈ R_a(w); D_G the same of the joint relation; E_G of each member;
+    /// C_G of each member at every world it reaches). Modalities in negative positions keep
+    /// their plain meaning: there a vacuous or unfounded K_a ψ makes ¬K_a ψ false, which never
+    /// enables anything. Connectives of mixed polarity (↔, oneof, Kw) are read through their
+    /// definitions. Dynamic modalities are evaluated plainly.
+    ///
+    /// A precondition in the plain extension but not in the guarded one holds at that world
+    /// only through knowledge that is vacuous ([`Guard::Serial`], the report's Section 5) or
+    /// false ([`Guard::Truthful`]).
+    ///
+    /// # Complexity
+    ///
+    /// That of [`KripkeModel::extension`], plus O(|W| + Σ_a |R_a|) per modality.
+    ///
+    /// # Errors
+    ///
+    /// As [`KripkeModel::extension`].
+    pub fn guarded_extension(
+        &self,
+        formula: &Formula,
+        guard: Guard,
+    ) -> Result<WorldSet, CheckError> {
+        check_formula(&self.vocab, formula)?;
+        Ok(self.guarded(formula, true, guard))
+    }
+
+    /// The worlds where `formula` holds on knowledge that is neither vacuous nor false: its
+    /// [guarded extension](Self::guarded_extension) with [`Guard::Truthful`]. This is what the
+    /// planners' strict semantics demands of preconditions and goals.
     ///
     /// # Errors
     ///
     /// As [`KripkeModel::extension`].
     pub fn strict_extension(&self, formula: &Formula) -> Result<WorldSet, CheckError> {
-        self.extension(&strict_form(&self.vocab, formula))
+        self.guarded_extension(formula, Guard::Truthful)
     }
 
-    /// The worlds where `formula` holds only vacuously: in its extension, not in its strict
-    /// extension.
+    /// The worlds where `formula` holds only vacuously: in its extension, but not in its
+    /// guarded extension with [`Guard::Serial`].
     ///
     /// # Errors
     ///
     /// As [`KripkeModel::extension`].
     pub fn vacuous_extension(&self, formula: &Formula) -> Result<WorldSet, CheckError> {
         let mut holds = self.extension(formula)?;
-        holds.difference_with(&self.strict_extension(formula)?);
+        holds.difference_with(&self.guarded(formula, true, Guard::Serial));
         Ok(holds)
+    }
+
+    /// The worlds where every agent of `agents` considers some world possible.
+    fn serial_at(&self, agents: &[AgentId]) -> WorldSet {
+        WorldSet::from_ids(
+            self.num_worlds(),
+            self.worlds()
+                .filter(|&w| agents.iter().all(|&a| !self.successors(a, w).is_empty())),
+        )
+    }
+
+    fn guarded(&self, formula: &Formula, positive: bool, guard: Guard) -> WorldSet {
+        let n = self.num_worlds();
+        let same = |f: &Formula| self.guarded(f, positive, guard);
+        let flip = |f: &Formula| self.guarded(f, !positive, guard);
+        let complement = |mut s: WorldSet| {
+            s.complement();
+            s
+        };
+        // In a positive position a modality over `agents` whose content has extension
+        // `content` also demands seriality, and with the truthful guard the content itself.
+        let restrict = |mut s: WorldSet, agents: &[AgentId], content: &WorldSet| {
+            if positive {
+                s.intersect_with(&self.serial_at(agents));
+                if guard == Guard::Truthful {
+                    s.intersect_with(content);
+                }
+            }
+            s
+        };
+        match formula {
+            Formula::True | Formula::False | Formula::Atom(_) => self.eval(formula),
+            Formula::After { .. } | Formula::Announce(..) => self.eval(formula),
+            Formula::Not(f) => complement(flip(f)),
+            Formula::And(fs) => fs.iter().fold(WorldSet::full(n), |mut acc, f| {
+                acc.intersect_with(&same(f));
+                acc
+            }),
+            Formula::Or(fs) => fs.iter().fold(WorldSet::empty(n), |mut acc, f| {
+                acc.union_with(&same(f));
+                acc
+            }),
+            Formula::Implies(a, b) => {
+                let mut s = complement(flip(a));
+                s.union_with(&same(b));
+                s
+            }
+            Formula::Iff(a, b) => {
+                let mut forward = complement(flip(a));
+                forward.union_with(&same(b));
+                let mut backward = complement(flip(b));
+                backward.union_with(&same(a));
+                forward.intersect_with(&backward);
+                forward
+            }
+            Formula::OneOf(fs) => {
+                let holds: Vec<WorldSet> = fs.iter().map(same).collect();
+                let fails: Vec<WorldSet> = fs.iter().map(|f| complement(flip(f))).collect();
+                let mut out = WorldSet::empty(n);
+                for i in 0..fs.len() {
+                    let mut only_i = holds[i].clone();
+                    for (j, fail) in fails.iter().enumerate() {
+                        if j != i {
+                            only_i.intersect_with(fail);
+                        }
+                    }
+                    out.union_with(&only_i);
+                }
+                out
+            }
+            Formula::Knows(a, f) => {
+                let inner = same(f);
+                restrict(self.box_of(*a, &inner), &[*a], &inner)
+            }
+            Formula::KnowsWhether(a, f) => {
+                let mut s = self.box_of(*a, &same(f));
+                s.union_with(&self.box_of(*a, &complement(flip(f))));
+                // Whether ψ is always true at the world: only seriality is demanded.
+                restrict(s, &[*a], &WorldSet::full(n))
+            }
+            Formula::Everybody(g, f) => {
+                let members = self.members(g);
+                let inner = same(f);
+                let s = members.iter().fold(WorldSet::full(n), |mut acc, &a| {
+                    acc.intersect_with(&self.box_of(a, &inner));
+                    acc
+                });
+                restrict(s, &members, &inner)
+            }
+            Formula::Distributed(g, f) => {
+                let members = self.members(g);
+                let inner = same(f);
+                let mut s = self.distributed_box(&members, &inner);
+                if positive {
+                    s.intersect_with(&WorldSet::from_ids(
+                        n,
+                        self.worlds()
+                            .filter(|&w| !self.joint_successors(&members, w).is_empty()),
+                    ));
+                    if guard == Guard::Truthful {
+                        s.intersect_with(&inner);
+                    }
+                }
+                s
+            }
+            Formula::Common(g, f) => {
+                let members = self.members(g);
+                let inner = same(f);
+                let mut s = self.common_box(&members, &inner);
+                if positive {
+                    // Every world reachable in zero or more steps must be serial for every
+                    // member: the worlds that can reach one that is not are out.
+                    let mut not_serial = complement(self.serial_at(&members));
+                    let _ = self.backward_closure(&members, &mut not_serial);
+                    s.difference_with(&not_serial);
+                    if guard == Guard::Truthful {
+                        s.intersect_with(&inner);
+                    }
+                }
+                s
+            }
+        }
     }
 }
 

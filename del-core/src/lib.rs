@@ -67,7 +67,7 @@ pub use error::{
 };
 pub use event::{Event, EventModel, EventModelBuilder, Frame, Observability};
 pub use formula::{Formula, Group};
-pub use frames::{strict_form, EmptyRelation, FrameProperties, VacuousKnowledge};
+pub use frames::{EmptyRelation, FrameProperties, Guard, VacuousKnowledge};
 pub use ids::{AgentId, AtomId, EventId, FrameId, WorldId};
 pub use model::{KripkeModel, ModelBuilder, Relation, Valuations};
 pub use sets::{DenseId, EventSet, IdSet, WorldSet};

@@ -205,10 +205,19 @@ pub struct KnowledgeTable {
 }
 
 impl KnowledgeTable {
-    /// An empty table of `family` with one column per viewpoint.
+    /// An empty table of `family` with one column per viewpoint, headed by
+    /// [`Viewpoint::header`].
     #[must_use]
     pub fn new(vocab: &Vocabulary, family: AtomFamily, views: Vec<Viewpoint>) -> Self {
-        let headers = views.iter().map(|v| v.header(vocab)).collect();
+        let columns = views.into_iter().map(|v| (v.header(vocab), v)).collect();
+        Self::with_headers(family, columns)
+    }
+
+    /// An empty table of `family` with the given headers and viewpoints (a group's members in
+    /// the order the user wrote them, say).
+    #[must_use]
+    pub fn with_headers(family: AtomFamily, columns: Vec<(String, Viewpoint)>) -> Self {
+        let (headers, views) = columns.into_iter().unzip();
         Self {
             family,
             views,
@@ -343,8 +352,8 @@ pub enum TraceError {
 }
 
 /// Applies `steps` to `initial` one after another, restricting to the observed outcome where
-/// one is given, and tabulates `family` for `views` after each: the first row is `initial`,
-/// then one row per step, labelled `action` or `action → event`.
+/// one is given, and appends to `table` a row for `initial`, then one per step, labelled
+/// `action` or `action → event`. Returns the table and the state after each step.
 ///
 /// # Errors
 ///
@@ -352,10 +361,8 @@ pub enum TraceError {
 pub fn trace(
     initial: &KripkeModel,
     steps: &[TraceStep<'_>],
-    family: AtomFamily,
-    views: Vec<Viewpoint>,
+    mut table: KnowledgeTable,
 ) -> Result<(KnowledgeTable, Vec<KripkeModel>), TraceError> {
-    let mut table = KnowledgeTable::new(initial.vocab(), family, views);
     table.push("initial", initial);
     let mut states = vec![initial.clone()];
     for (index, step) in steps.iter().enumerate() {

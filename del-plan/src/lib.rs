@@ -6,4 +6,8 @@
 #![deny(missing_docs)]
 
 pub mod epddl;
+pub mod ground_task;
 pub mod library;
+pub mod policy;
+pub mod search;
+pub mod validate;

@@ -11,8 +11,11 @@ use del_core::{
 };
 use std::sync::Arc;
 
-/// The agents, in order.
-pub const AGENTS: [&str; 3] = ["west", "east", "carrier"];
+/// The agents, in order (alphabetical, as the EPDDL problem declares them). The order is that
+/// of the actions' grounding, which is the planners' last tie-break: with it, AO* returns
+/// exactly the policy of the report's Figure 1 (east surveys first, and each scout tells the
+/// carrier directly).
+pub const AGENTS: [&str; 3] = ["carrier", "east", "west"];
 /// The bays, in order.
 pub const BAYS: [&str; 3] = ["t1", "t2", "t3"];
 
@@ -245,7 +248,17 @@ fn cross(
 }
 
 fn initial_state(vocab: &Arc<Vocabulary>, agents: &[AgentId], atoms: &Atoms) -> KripkeModel {
-    let statics = [atoms.covers[0][0], atoms.covers[1][2], atoms.hauls[2]];
+    let agent = |name: &str| {
+        AGENTS
+            .iter()
+            .position(|a| *a == name)
+            .expect("a domain agent")
+    };
+    let statics = [
+        atoms.covers[agent("west")][0],
+        atoms.covers[agent("east")][2],
+        atoms.hauls[agent("carrier")],
+    ];
     let mut builder = ModelBuilder::new(vocab.clone());
     let worlds: Vec<_> = (0..3)
         .map(|k| {

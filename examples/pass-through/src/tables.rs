@@ -66,13 +66,20 @@ pub fn knowledge_table(
         });
     }
     let family = AtomFamily::parse("open(?)").map_err(|e| TableError::Unknown(e.to_string()))?;
-    let views = vec![
-        Viewpoint::Agent(west),
-        Viewpoint::Agent(east),
-        Viewpoint::Agent(carrier),
-        Viewpoint::Distributed(Group::of([west, east])),
+    let columns = vec![
+        ("west".to_owned(), Viewpoint::Agent(west)),
+        ("east".to_owned(), Viewpoint::Agent(east)),
+        ("carrier".to_owned(), Viewpoint::Agent(carrier)),
+        (
+            "D{west,east}".to_owned(),
+            Viewpoint::Distributed(Group::of([west, east])),
+        ),
     ];
-    let (table, _) = trace(domain.initial(), &resolved, family, views)?;
+    let (table, _) = trace(
+        domain.initial(),
+        &resolved,
+        KnowledgeTable::with_headers(family, columns),
+    )?;
     Ok(table)
 }
 

@@ -1,0 +1,146 @@
+//! Conditional policies: a DAG of action nodes whose edges are labelled with the outcome (the
+//! designated event the executor observed), ending in goal leaves. Serialises to JSON and to
+//! Graphviz DOT in the look of the report's Figure 1.
+
+use serde::{Deserialize, Serialize};
+use std::fmt::Write;
+
+/// One outgoing edge of a policy node.
+#[derive(Clone, PartialEq, Eq, Debug, Serialize, Deserialize)]
+pub struct Branch {
+    /// The observed event, for an action with several outcomes; `None` when the action does
+    /// not branch.
+    pub event: Option<String>,
+    /// The next node, or `None` at a goal leaf.
+    pub next: Option<usize>,
+}
+
+/// An action node.
+#[derive(Clone, PartialEq, Eq, Debug, Serialize, Deserialize)]
+pub struct PolicyNode {
+    /// The ground action's name.
+    pub action: String,
+    /// Whether the action branches (several designated events occurred): a sensing node.
+    pub sensing: bool,
+    /// One branch per outcome.
+    pub branches: Vec<Branch>,
+}
+
+/// A conditional plan.
+#[derive(Clone, PartialEq, Eq, Debug, Default, Serialize, Deserialize)]
+pub struct Policy {
+    /// The first node, or `None` when the goal holds initially.
+    pub root: Option<usize>,
+    /// The nodes.
+    pub nodes: Vec<PolicyNode>,
+}
+
+/// One step of a branch: the action and the outcome taken.
+#[derive(Clone, PartialEq, Eq, Debug, Serialize, Deserialize)]
+pub struct BranchStep {
+    /// The action's name.
+    pub action: String,
+    /// The observed event, for a branching action.
+    pub event: Option<String>,
+}
+
+impl Policy {
+    /// The number of action nodes.
+    #[must_use]
+    pub fn num_nodes(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// The length of the longest branch.
+    #[must_use]
+    pub fn depth(&self) -> usize {
+        self.leaves_paths().iter().map(Vec::len).max().unwrap_or(0)
+    }
+
+    /// The number of goal leaves (root-to-leaf branches).
+    #[must_use]
+    pub fn num_leaves(&self) -> usize {
+        if self.root.is_none() {
+            1
+        } else {
+            self.leaves_paths().len()
+        }
+    }
+
+    /// Every root-to-leaf branch, left to right.
+    #[must_use]
+    pub fn leaves_paths(&self) -> Vec<Vec<BranchStep>> {
+        let mut out = Vec::new();
+        if let Some(root) = self.root {
+            self.collect(root, &mut Vec::new(), &mut out);
+        }
+        out
+    }
+
+    fn collect(&self, node: usize, prefix: &mut Vec<BranchStep>, out: &mut Vec<Vec<BranchStep>>) {
+        let n = &self.nodes[node];
+        for branch in &n.branches {
+            prefix.push(BranchStep {
+                action: n.action.clone(),
+                event: branch.event.clone(),
+            });
+            match branch.next {
+                Some(next) if prefix.len() <= self.nodes.len() => self.collect(next, prefix, out),
+                _ => out.push(prefix.clone()),
+            }
+            prefix.pop();
+        }
+    }
+
+    /// The policy as JSON.
+    #[must_use]
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::to_value(self).unwrap_or(serde_json::Value::Null)
+    }
+
+    /// The policy in Graphviz DOT, drawn like the report's Figure 1: actions top to bottom,
+    /// sensing nodes outlined in red, outcome edges labelled with the observed event, goal
+    /// leaves as small double circles.
+    #[must_use]
+    pub fn to_dot(&self) -> String {
+        let mut out = String::from(
+            "digraph policy {\n  rankdir=TB;\n  node [shape=box, style=rounded, fontname=\"Helvetica\"];\n",
+        );
+        for (i, node) in self.nodes.iter().enumerate() {
+            let color = if node.sensing {
+                ", color=red, penwidth=2"
+            } else {
+                ""
+            };
+            let _ = writeln!(
+                out,
+                "  n{i} [label=\"{}\"{color}];",
+                node.action.replace('"', "\\\"")
+            );
+        }
+        let mut leaf = 0;
+        for (i, node) in self.nodes.iter().enumerate() {
+            for branch in &node.branches {
+                let label = branch
+                    .event
+                    .as_ref()
+                    .map(|e| format!(" [label=\"{}\"]", e.replace('"', "\\\"")))
+                    .unwrap_or_default();
+                match branch.next {
+                    Some(next) => {
+                        let _ = writeln!(out, "  n{i} -> n{next}{label};");
+                    }
+                    None => {
+                        let _ = writeln!(
+                            out,
+                            "  goal{leaf} [shape=doublecircle, label=\"\", width=0.2];\n  n{i} -> goal{leaf}{label};"
+                        );
+                        leaf += 1;
+                    }
+                }
+            }
+        }
+        out.push_str("}\n");
+        out
+    }
+}

@@ -1,0 +1,320 @@
+//! AO* for conditional policies over epistemic states.
+//!
+//! # Cost model
+//!
+//! A policy is better when its **depth** (the longest branch, the worst case for the executor)
+//! is smaller, and among policies of the same depth when its **size** (the number of action
+//! nodes of its tree) is smaller. Remaining ties go first to the policy that branches later
+//! (at each node a non-branching action before a sensing one: agents tell what they know
+//! before anyone looks further, so a run cut short leaves more agents knowing more), then to
+//! the action that comes first in the task's order. Depth alone has optimal substructure (OR nodes take the minimum, AND nodes
+//! one plus the maximum over outcomes), size under a fixed depth does not, so the search runs
+//! in two phases:
+//!
+//! 1. **AO*** computes the least depth. OR nodes are states, an action's AND node splits the
+//!    state into its outcomes (the designated worlds grouped by designated event: what the
+//!    executor observes). The heuristic, 0 at goal states and 1 elsewhere, is admissible.
+//!    The search expands every unexpanded tip of the best partial solution graph, then
+//!    revises values by Bellman sweeps over the expanded nodes until they are stable (values
+//!    above the number of states are infinite: they could only come from a cycle), and stops
+//!    when the best solution graph has no tip.
+//! 2. **Size under a depth bound**: a memoised search over (state, remaining depth) finds the
+//!    smallest tree of that depth, pruned by the depth values of phase 1 (lower bounds).
+//!
+//! Both phases share one state space, so `expansions` counts each state whose successors
+//! were computed once.
+
+use super::space::StateSpace;
+use super::{Outcome, PlannerConfig, SearchError, Stats};
+use crate::ground_task::GroundTask;
+use crate::policy::{Branch, Policy, PolicyNode};
+use del_core::EventId;
+use rustc_hash::FxHashMap;
+
+const INFINITE: u32 = u32::MAX;
+
+/// An action applied at an OR node: its outcomes.
+#[derive(Clone, Debug)]
+struct AndNode {
+    action: usize,
+    outcomes: Vec<(EventId, usize)>,
+}
+
+/// The AND-OR graph over the state space.
+struct Graph<'t> {
+    space: StateSpace<'t>,
+    /// The AND nodes of each expanded state, in action order; `None` before expansion.
+    ands: Vec<Option<Vec<AndNode>>>,
+    /// The depth value (a lower bound until solved) of each state.
+    value: Vec<u32>,
+    /// The best AND node of each expanded state.
+    best: Vec<Option<usize>>,
+    /// Expanded states in order of expansion.
+    expanded: Vec<usize>,
+}
+
+impl<'t> Graph<'t> {
+    fn grow(&mut self) -> Result<(), SearchError> {
+        while self.value.len() < self.space.len() {
+            let id = self.value.len();
+            let h = if self.space.is_goal(id)? { 0 } else { 1 };
+            self.value.push(h);
+            self.ands.push(None);
+            self.best.push(None);
+        }
+        Ok(())
+    }
+
+    fn expand(&mut self, state: usize) -> Result<(), SearchError> {
+        if self.ands[state].is_some() {
+            return Ok(());
+        }
+        self.space.stats.expansions += 1;
+        let mut ands = Vec::new();
+        for action in 0..self.space.task().actions.len() {
+            if let Some(applied) = self.space.apply(state, action, true)? {
+                // An action whose every outcome is the state itself achieves nothing.
+                if applied.outcomes.iter().all(|&(_, o)| o == state) {
+                    continue;
+                }
+                ands.push(AndNode {
+                    action,
+                    outcomes: applied.outcomes,
+                });
+            }
+        }
+        self.ands[state] = Some(ands);
+        self.expanded.push(state);
+        self.grow()
+    }
+
+    fn and_value(&self, and: &AndNode) -> u32 {
+        let worst = and
+            .outcomes
+            .iter()
+            .map(|&(_, o)| self.value[o])
+            .max()
+            .unwrap_or(0);
+        worst.saturating_add(1)
+    }
+
+    /// Bellman sweeps over the expanded states until no value changes.
+    fn revise(&mut self) -> Result<(), SearchError> {
+        let cap = u32::try_from(self.space.len()).unwrap_or(INFINITE - 1) + 1;
+        loop {
+            let mut changed = false;
+            for k in (0..self.expanded.len()).rev() {
+                let state = self.expanded[k];
+                if self.space.is_goal(state)? {
+                    continue;
+                }
+                let ands = self.ands[state]
+                    .as_ref()
+                    .expect("expanded states have AND nodes");
+                let mut best: Option<(u32, usize)> = None;
+                for (i, and) in ands.iter().enumerate() {
+                    let v = self.and_value(and);
+                    if best.is_none_or(|(b, _)| v < b) {
+                        best = Some((v, i));
+                    }
+                }
+                let (mut v, choice) = match best {
+                    Some((v, i)) => (v, Some(i)),
+                    None => (INFINITE, None),
+                };
+                if v > cap {
+                    v = INFINITE;
+                }
+                if v != self.value[state] || choice != self.best[state] {
+                    changed |= v != self.value[state];
+                    self.value[state] = v;
+                    self.best[state] = choice;
+                }
+            }
+            if !changed {
+                return Ok(());
+            }
+        }
+    }
+
+    /// The unexpanded states of the best partial solution graph.
+    fn tips(&mut self) -> Result<Vec<usize>, SearchError> {
+        let mut tips = Vec::new();
+        let mut seen = vec![false; self.value.len()];
+        let mut stack = vec![0usize];
+        while let Some(state) = stack.pop() {
+            if std::mem::replace(&mut seen[state], true) || self.space.is_goal(state)? {
+                continue;
+            }
+            let Some(ands) = &self.ands[state] else {
+                tips.push(state);
+                continue;
+            };
+            if let Some(best) = self.best[state] {
+                for &(_, o) in ands[best].outcomes.iter().rev() {
+                    stack.push(o);
+                }
+            }
+        }
+        tips.sort_unstable();
+        Ok(tips)
+    }
+}
+
+pub(super) fn search(
+    task: &GroundTask,
+    config: PlannerConfig,
+) -> Result<(Outcome<Policy>, Stats), SearchError> {
+    let mut graph = Graph {
+        space: StateSpace::new(task, config),
+        ands: Vec::new(),
+        value: Vec::new(),
+        best: Vec::new(),
+        expanded: Vec::new(),
+    };
+    graph.grow()?;
+    if graph.space.is_goal(0)? {
+        return Ok((Outcome::Solved(Policy::default()), graph.space.finish()));
+    }
+    // Phase 1: the least depth.
+    loop {
+        if let Some(reason) = graph.space.exceeded() {
+            return Ok((Outcome::Stopped(reason), graph.space.finish()));
+        }
+        let tips = graph.tips()?;
+        if tips.is_empty() {
+            break;
+        }
+        for tip in tips {
+            graph.expand(tip)?;
+        }
+        graph.revise()?;
+        if graph.value[0] == INFINITE {
+            return Ok((Outcome::Unsolvable, graph.space.finish()));
+        }
+    }
+    let depth = graph.value[0];
+    // Phase 2: the smallest tree of that depth.
+    let mut sizer = Sizer {
+        memo: FxHashMap::default(),
+    };
+    match sizer.size(&mut graph, 0, depth)? {
+        Some(_) => {}
+        None => {
+            if let Some(reason) = graph.space.exceeded() {
+                return Ok((Outcome::Stopped(reason), graph.space.finish()));
+            }
+            return Ok((Outcome::Unsolvable, graph.space.finish()));
+        }
+    }
+    let policy = sizer.build(&graph, 0, depth);
+    Ok((Outcome::Solved(policy), graph.space.finish()))
+}
+
+/// Phase 2: least tree size under a depth bound, memoised on (state, bound).
+struct Sizer {
+    /// (state, bound) → the least size and the AND node achieving it, or `None` if no policy
+    /// of that depth exists.
+    memo: FxHashMap<(usize, u32), Option<(u32, usize)>>,
+}
+
+impl Sizer {
+    fn size(
+        &mut self,
+        graph: &mut Graph<'_>,
+        state: usize,
+        bound: u32,
+    ) -> Result<Option<u32>, SearchError> {
+        if graph.space.is_goal(state)? {
+            return Ok(Some(0));
+        }
+        if bound == 0 || graph.value[state] > bound || graph.space.exceeded().is_some() {
+            return Ok(None);
+        }
+        if let Some(known) = self.memo.get(&(state, bound)) {
+            return Ok(known.map(|(size, _)| size));
+        }
+        graph.expand(state)?;
+        let mut ands = graph.ands[state].clone().unwrap_or_default();
+        // Non-branching actions first (a stable sort keeps the task's order within each kind);
+        // `build` sorts the same way to read the choice back.
+        ands.sort_by_key(|and| and.outcomes.len() > 1);
+        let mut best: Option<(u32, usize)> = None;
+        'actions: for (i, and) in ands.iter().enumerate() {
+            if and
+                .outcomes
+                .iter()
+                .any(|&(_, o)| graph.value[o] > bound - 1)
+            {
+                continue;
+            }
+            let mut total = 1u32;
+            for &(_, o) in &and.outcomes {
+                match self.size(graph, o, bound - 1)? {
+                    Some(s) => total = total.saturating_add(s),
+                    None => continue 'actions,
+                }
+                if best.is_some_and(|(b, _)| total >= b) {
+                    continue 'actions;
+                }
+            }
+            if best.is_none_or(|(b, _)| total < b) {
+                best = Some((total, i));
+            }
+        }
+        self.memo.insert((state, bound), best);
+        Ok(best.map(|(size, _)| size))
+    }
+
+    fn build(&self, graph: &Graph<'_>, root: usize, depth: u32) -> Policy {
+        let mut policy = Policy::default();
+        let mut ids: FxHashMap<(usize, u32), usize> = FxHashMap::default();
+        policy.root = self.node(graph, root, depth, &mut policy, &mut ids);
+        policy
+    }
+
+    fn node(
+        &self,
+        graph: &Graph<'_>,
+        state: usize,
+        bound: u32,
+        policy: &mut Policy,
+        ids: &mut FxHashMap<(usize, u32), usize>,
+    ) -> Option<usize> {
+        if graph.space_is_goal(state) {
+            return None;
+        }
+        if let Some(&id) = ids.get(&(state, bound)) {
+            return Some(id);
+        }
+        let (_, choice) = self.memo.get(&(state, bound)).copied().flatten()?;
+        let mut ands = graph.ands[state].clone()?;
+        ands.sort_by_key(|and| and.outcomes.len() > 1);
+        let and = ands[choice].clone();
+        let action = &graph.space.task().actions[and.action];
+        let id = policy.nodes.len();
+        policy.nodes.push(PolicyNode {
+            action: action.name().to_owned(),
+            sensing: and.outcomes.len() > 1,
+            branches: Vec::new(),
+        });
+        ids.insert((state, bound), id);
+        let mut branches = Vec::with_capacity(and.outcomes.len());
+        for &(event, outcome) in &and.outcomes {
+            let next = self.node(graph, outcome, bound - 1, policy, ids);
+            branches.push(Branch {
+                event: (and.outcomes.len() > 1).then(|| action.event(event).name().to_owned()),
+                next,
+            });
+        }
+        policy.nodes[id].branches = branches;
+        Some(id)
+    }
+}
+
+impl Graph<'_> {
+    /// The memoised goal test (every state of the graph has been tested when it was added).
+    fn space_is_goal(&self, state: usize) -> bool {
+        self.value[state] == 0
+    }
+}

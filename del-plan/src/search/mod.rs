@@ -1,0 +1,265 @@
+//! Planners over epistemic states: breadth-first and best-first search for action sequences,
+//! AO* for conditional policies.
+//!
+//! States are bisimulation-contracted models in canonical form, so equal epistemic states are
+//! merged. Every planner returns an [`Outcome`]: a plan, proof that none exists, or the limit
+//! that stopped it; errors are reserved for malformed tasks.
+//!
+//! # Semantics
+//!
+//! In [`Semantics::Strict`] (the default) an action is applicable only if at every designated
+//! world some designated event's precondition holds *on true knowledge*: every knowledge
+//! modality in a positive position needs its agent to consider the world itself possible
+//! ([`del_core::KripkeModel::strict_extension`]), and the goal must hold the same way. So
+//! knowledge that holds only because an agent considers no world possible (the report's
+//! Section 5) never enables a step, and neither does a belief that is false at the world
+//! where it is used. [`Semantics::Lenient`] is plain DEL, as plank checks plans.
+
+mod aostar;
+mod best_first;
+mod bfs;
+pub mod space;
+
+pub use space::{goal_holds, step, Applied, StateSpace, StepResult, Unfounded};
+
+use crate::ground_task::GroundTask;
+use crate::policy::Policy;
+use del_core::CheckError;
+use std::fmt;
+use std::time::Duration;
+
+/// How knowledge at an empty relation is treated.
+#[derive(Copy, Clone, PartialEq, Eq, Debug, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Semantics {
+    /// Vacuous knowledge enables nothing (the default).
+    #[default]
+    Strict,
+    /// Plain DEL: K_a φ holds wherever a considers no world possible.
+    Lenient,
+}
+
+/// The search strategies.
+#[derive(Copy, Clone, PartialEq, Eq, Debug, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Strategy {
+    /// Breadth-first search for a shortest sequence.
+    Bfs,
+    /// A* with an admissible heuristic: a shortest sequence.
+    Astar,
+    /// Greedy best-first search: a sequence, quickly, not necessarily shortest.
+    Greedy,
+    /// AO*: a conditional policy of least depth, then least size.
+    Aostar,
+}
+
+impl Strategy {
+    /// The name used on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Strategy::Bfs => "bfs",
+            Strategy::Astar => "astar",
+            Strategy::Greedy => "greedy",
+            Strategy::Aostar => "aostar",
+        }
+    }
+
+    /// The strategy with this name.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        [
+            Strategy::Bfs,
+            Strategy::Astar,
+            Strategy::Greedy,
+            Strategy::Aostar,
+        ]
+        .into_iter()
+        .find(|s| s.name() == name)
+    }
+}
+
+/// Why a search stopped before it decided.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum StopReason {
+    /// More distinct states than the node limit were generated.
+    NodeLimit(usize),
+    /// The time limit passed.
+    TimeLimit(Duration),
+}
+
+impl fmt::Display for StopReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StopReason::NodeLimit(n) => write!(f, "node limit of {n} states reached"),
+            StopReason::TimeLimit(d) => write!(f, "time limit of {} ms reached", d.as_millis()),
+        }
+    }
+}
+
+/// What a planner found.
+#[derive(Clone, Debug)]
+pub enum Outcome<P> {
+    /// A plan.
+    Solved(P),
+    /// No plan exists (the reachable state space was exhausted).
+    Unsolvable,
+    /// A limit stopped the search.
+    Stopped(StopReason),
+}
+
+impl<P> Outcome<P> {
+    /// The plan, if one was found.
+    pub fn solved(self) -> Option<P> {
+        match self {
+            Outcome::Solved(p) => Some(p),
+            _ => None,
+        }
+    }
+}
+
+/// Counters of a search.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default, serde::Serialize)]
+pub struct Stats {
+    /// States whose successors were computed.
+    pub expansions: usize,
+    /// Successor states generated (before duplicates were merged).
+    pub generations: usize,
+    /// Distinct states met.
+    pub states: usize,
+    /// Wall-clock time in milliseconds.
+    pub millis: u128,
+}
+
+/// An action sequence.
+#[derive(Clone, PartialEq, Eq, Debug, serde::Serialize)]
+pub struct Sequence {
+    /// Indices into the task's actions.
+    pub actions: Vec<usize>,
+    /// Their names.
+    pub names: Vec<String>,
+}
+
+/// The limits and semantics of a search (by value: `PlannerConfig::new().with_…`).
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
+pub struct PlannerConfig {
+    semantics: Semantics,
+    node_limit: Option<usize>,
+    time_limit: Option<Duration>,
+}
+
+impl PlannerConfig {
+    /// Strict semantics, no limits.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Sets the semantics.
+    #[must_use]
+    pub fn with_semantics(mut self, semantics: Semantics) -> Self {
+        self.semantics = semantics;
+        self
+    }
+
+    /// Stops after this many distinct states.
+    #[must_use]
+    pub fn with_node_limit(mut self, limit: usize) -> Self {
+        self.node_limit = Some(limit);
+        self
+    }
+
+    /// Stops after this much time.
+    #[must_use]
+    pub fn with_time_limit(mut self, limit: Duration) -> Self {
+        self.time_limit = Some(limit);
+        self
+    }
+
+    /// The semantics.
+    #[must_use]
+    pub fn semantics(&self) -> Semantics {
+        self.semantics
+    }
+}
+
+/// Errors of a search: only a malformed task (a formula or action that does not fit the
+/// task's vocabulary).
+#[derive(Clone, PartialEq, Eq, Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SearchError {
+    /// The goal or a precondition does not fit the vocabulary.
+    #[error("malformed task: {0}")]
+    Check(#[from] CheckError),
+    /// An action does not fit the task.
+    #[error("malformed action: {0}")]
+    Event(#[from] del_core::EventError),
+}
+
+/// A planner over one task, with limits set egg-style.
+///
+/// # Example
+///
+/// ```no_run
+/// # fn task() -> del_plan::ground_task::GroundTask { unimplemented!() }
+/// use del_plan::search::{Outcome, Planner, PlannerConfig};
+/// use std::time::Duration;
+///
+/// let task = task();
+/// let planner = Planner::new(&task, PlannerConfig::new().with_time_limit(Duration::from_secs(10)));
+/// match planner.aostar().unwrap() {
+///     (Outcome::Solved(policy), stats) => println!("{} nodes after {} expansions", policy.num_nodes(), stats.expansions),
+///     (Outcome::Unsolvable, _) => println!("no policy"),
+///     (Outcome::Stopped(reason), _) => println!("stopped: {reason}"),
+/// }
+/// ```
+#[derive(Debug)]
+pub struct Planner<'t> {
+    task: &'t GroundTask,
+    config: PlannerConfig,
+}
+
+impl<'t> Planner<'t> {
+    /// A planner for `task`.
+    #[must_use]
+    pub fn new(task: &'t GroundTask, config: PlannerConfig) -> Self {
+        Self { task, config }
+    }
+
+    /// Breadth-first search for a shortest sequence after which the goal holds at every
+    /// designated world.
+    ///
+    /// # Errors
+    ///
+    /// [`SearchError`] for a malformed task.
+    pub fn bfs(&self) -> Result<(Outcome<Sequence>, Stats), SearchError> {
+        bfs::search(self.task, self.config)
+    }
+
+    /// A* search for a shortest sequence (see [`best_first`] for the heuristic).
+    ///
+    /// # Errors
+    ///
+    /// [`SearchError`] for a malformed task.
+    pub fn astar(&self) -> Result<(Outcome<Sequence>, Stats), SearchError> {
+        best_first::search(self.task, self.config, best_first::Weighting::Astar)
+    }
+
+    /// Greedy best-first search for some sequence.
+    ///
+    /// # Errors
+    ///
+    /// [`SearchError`] for a malformed task.
+    pub fn greedy(&self) -> Result<(Outcome<Sequence>, Stats), SearchError> {
+        best_first::search(self.task, self.config, best_first::Weighting::Greedy)
+    }
+
+    /// AO* search for a conditional policy of least depth, then least size.
+    ///
+    /// # Errors
+    ///
+    /// [`SearchError`] for a malformed task.
+    pub fn aostar(&self) -> Result<(Outcome<Policy>, Stats), SearchError> {
+        aostar::search(self.task, self.config)
+    }
+}

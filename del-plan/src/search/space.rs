@@ -1,0 +1,327 @@
+//! The state space the planners share: canonical states with duplicate detection, one place
+//! that decides applicability (strict or lenient), goal tests, and the search limits.
+
+use super::{PlannerConfig, SearchError, Semantics, Stats, StopReason};
+use crate::ground_task::GroundTask;
+use del_core::{
+    AgentId, CanonicalState, CheckError, EventId, EventModel, Formula, KripkeModel, Update,
+    UpdateConfig, WorldId, WorldSet,
+};
+use rustc_hash::FxHashMap;
+use std::time::Instant;
+
+/// What happened when an action was tried at a state.
+#[derive(Clone, Debug)]
+pub enum StepResult {
+    /// The action was applied.
+    Applied(Update),
+    /// Some designated worlds admit no designated event.
+    NotApplicable {
+        /// Those worlds.
+        worlds: Vec<WorldId>,
+    },
+    /// The action is applicable in plain DEL, but at some designated worlds only through
+    /// knowledge that is vacuous (the agent considers no world possible) or false (the agent
+    /// does not consider the world itself possible). Strict semantics refuses it.
+    Unfounded(Unfounded),
+}
+
+/// Why a precondition or goal holds only on unfounded knowledge.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Unfounded {
+    /// The designated worlds where it holds only so.
+    pub worlds: Vec<WorldId>,
+    /// The agents whose relation is empty there (the knowledge is vacuous).
+    pub vacuous: Vec<AgentId>,
+    /// The agents whose relation there misses the world itself (the knowledge is false).
+    pub false_belief: Vec<AgentId>,
+}
+
+/// Tries `action` at `model` under `semantics`: the single definition of applicability the
+/// planners and the validator share.
+///
+/// # Errors
+///
+/// A malformed action (another vocabulary, or a precondition that does not fit it).
+pub fn step(
+    model: &KripkeModel,
+    action: &EventModel,
+    semantics: Semantics,
+    config: UpdateConfig,
+) -> Result<StepResult, SearchError> {
+    let applicability = model.applicability(action)?;
+    if !applicability.is_applicable() {
+        return Ok(StepResult::NotApplicable {
+            worlds: applicability.failing.iter().collect(),
+        });
+    }
+    if semantics == Semantics::Strict {
+        if let Some(unfounded) = unfounded_worlds(model, action)? {
+            return Ok(StepResult::Unfounded(unfounded));
+        }
+    }
+    let update = model
+        .update_with(action, config)?
+        .expect("applicability was checked above");
+    Ok(StepResult::Applied(update))
+}
+
+/// The designated worlds at which no designated event's precondition holds on true
+/// knowledge, and the agents to blame, or `None` if every designated world has one.
+fn unfounded_worlds(
+    model: &KripkeModel,
+    action: &EventModel,
+) -> Result<Option<Unfounded>, CheckError> {
+    let mut strictly = WorldSet::empty(model.num_worlds());
+    for e in action.designated().iter() {
+        strictly.union_with(&model.strict_extension(action.event(e).precondition())?);
+    }
+    let mut failing = model.designated().clone();
+    failing.difference_with(&strictly);
+    if failing.is_empty() {
+        return Ok(None);
+    }
+    let preconditions: Vec<&Formula> = action
+        .designated()
+        .iter()
+        .map(|e| action.event(e).precondition())
+        .collect();
+    Ok(Some(blame(model, &failing, &preconditions)?))
+}
+
+/// The agents whose vacuous or false knowledge makes `formulas` hold at `failing`.
+fn blame(
+    model: &KripkeModel,
+    failing: &WorldSet,
+    formulas: &[&Formula],
+) -> Result<Unfounded, CheckError> {
+    let mut vacuous = Vec::new();
+    let mut mentioned = Vec::new();
+    for formula in formulas {
+        for found in model.vacuous_knowledge(formula)? {
+            if found.worlds.iter().any(|w| failing.contains(*w)) {
+                vacuous.extend(found.agents);
+            }
+        }
+        for sub in formula.subformulas() {
+            match sub {
+                Formula::Knows(a, _) | Formula::KnowsWhether(a, _) => mentioned.push(*a),
+                Formula::Everybody(g, _) | Formula::Common(g, _) | Formula::Distributed(g, _) => {
+                    mentioned.extend(g.members(model.vocab().num_agents()));
+                }
+                _ => {}
+            }
+        }
+    }
+    mentioned.sort_unstable();
+    mentioned.dedup();
+    let false_belief = mentioned
+        .into_iter()
+        .filter(|&a| {
+            failing.iter().any(|w| {
+                let succ = model.successors(a, w);
+                !succ.is_empty() && succ.binary_search(&w).is_err()
+            })
+        })
+        .collect();
+    vacuous.sort_unstable();
+    vacuous.dedup();
+    Ok(Unfounded {
+        worlds: failing.iter().collect(),
+        vacuous,
+        false_belief,
+    })
+}
+
+/// Whether `goal` holds at every designated world of `model` under `semantics` (in strict
+/// semantics, on true knowledge).
+///
+/// # Errors
+///
+/// A goal that does not fit the vocabulary.
+pub fn goal_holds(
+    model: &KripkeModel,
+    goal: &Formula,
+    semantics: Semantics,
+) -> Result<bool, CheckError> {
+    match semantics {
+        Semantics::Lenient => model.satisfies(goal),
+        Semantics::Strict => Ok(model.designated().is_subset(&model.strict_extension(goal)?)),
+    }
+}
+
+/// An action applied at a state: the whole result, and its outcomes by designated event.
+#[derive(Clone, Debug)]
+pub struct Applied {
+    /// The action's index.
+    pub action: usize,
+    /// The state after the action, all outcomes together (what a sequential plan reaches).
+    pub whole: usize,
+    /// One state per outcome (what an executor that observes the event reaches).
+    pub outcomes: Vec<(EventId, usize)>,
+}
+
+/// Canonical states, numbered in the order they were met.
+#[derive(Debug)]
+pub struct StateSpace<'t> {
+    task: &'t GroundTask,
+    config: PlannerConfig,
+    started: Instant,
+    states: Vec<CanonicalState>,
+    index: FxHashMap<u64, Vec<usize>>,
+    goal: Vec<Option<bool>>,
+    /// The statistics so far.
+    pub stats: Stats,
+}
+
+impl<'t> StateSpace<'t> {
+    /// A state space whose state 0 is the task's initial state.
+    #[must_use]
+    pub fn new(task: &'t GroundTask, config: PlannerConfig) -> Self {
+        let mut space = Self {
+            task,
+            config,
+            started: Instant::now(),
+            states: Vec::new(),
+            index: FxHashMap::default(),
+            goal: Vec::new(),
+            stats: Stats::default(),
+        };
+        space.intern(&task.initial);
+        space
+    }
+
+    /// The task.
+    #[must_use]
+    pub fn task(&self) -> &'t GroundTask {
+        self.task
+    }
+
+    /// The canonical model of state `id`.
+    #[must_use]
+    pub fn model(&self, id: usize) -> &KripkeModel {
+        self.states[id].model()
+    }
+
+    /// The number of distinct states met.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.states.len()
+    }
+
+    /// Whether no state was met (never: the initial state is state 0).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+
+    /// The id of `model`'s canonical state, adding it if new; returns `(id, is_new)`.
+    pub fn intern(&mut self, model: &KripkeModel) -> (usize, bool) {
+        let canonical = model.canonical();
+        let bucket = self.index.entry(canonical.hash_value()).or_default();
+        if let Some(&id) = bucket.iter().find(|&&id| self.states[id] == canonical) {
+            return (id, false);
+        }
+        let id = self.states.len();
+        bucket.push(id);
+        self.states.push(canonical);
+        self.goal.push(None);
+        self.stats.states = self.states.len();
+        (id, true)
+    }
+
+    /// Whether the goal holds at state `id` (memoised).
+    ///
+    /// # Errors
+    ///
+    /// A goal that does not fit the vocabulary.
+    pub fn is_goal(&mut self, id: usize) -> Result<bool, CheckError> {
+        if let Some(known) = self.goal[id] {
+            return Ok(known);
+        }
+        let holds = goal_holds(
+            self.states[id].model(),
+            &self.task.goal,
+            self.config.semantics(),
+        )?;
+        self.goal[id] = Some(holds);
+        Ok(holds)
+    }
+
+    /// Applies action `action` at state `id`, or `None` if it is not applicable (or, in strict
+    /// semantics, applicable only vacuously). With `split`, each outcome becomes a state of its
+    /// own (for conditional planning); without, only the whole result does. Counts one
+    /// generation per successor state.
+    ///
+    /// # Errors
+    ///
+    /// A malformed action.
+    pub fn apply(
+        &mut self,
+        id: usize,
+        action: usize,
+        split: bool,
+    ) -> Result<Option<Applied>, SearchError> {
+        let event_model = &self.task.actions[action];
+        let model = self.states[id].model().clone();
+        let StepResult::Applied(update) = step(
+            &model,
+            event_model,
+            self.config.semantics(),
+            self.task.update,
+        )?
+        else {
+            return Ok(None);
+        };
+        let (whole, _) = self.intern(&update.model);
+        if !split {
+            self.stats.generations += 1;
+            return Ok(Some(Applied {
+                action,
+                whole,
+                outcomes: Vec::new(),
+            }));
+        }
+        let outcomes = update.outcomes();
+        let mut ids = Vec::with_capacity(outcomes.len());
+        if outcomes.len() == 1 {
+            ids.push((outcomes[0].event, whole));
+        } else {
+            for outcome in &outcomes {
+                let (o, _) = self.intern(&outcome.model);
+                ids.push((outcome.event, o));
+            }
+        }
+        self.stats.generations += ids.len();
+        Ok(Some(Applied {
+            action,
+            whole,
+            outcomes: ids,
+        }))
+    }
+
+    /// The limit that has been passed, if any.
+    #[must_use]
+    pub fn exceeded(&self) -> Option<StopReason> {
+        if let Some(limit) = self.config.node_limit {
+            if self.states.len() > limit {
+                return Some(StopReason::NodeLimit(limit));
+            }
+        }
+        if let Some(limit) = self.config.time_limit {
+            if self.started.elapsed() > limit {
+                return Some(StopReason::TimeLimit(limit));
+            }
+        }
+        None
+    }
+
+    /// The statistics, with the elapsed time filled in.
+    #[must_use]
+    pub fn finish(&self) -> Stats {
+        Stats {
+            millis: self.started.elapsed().as_millis(),
+            ..self.stats
+        }
+    }
+}

@@ -1,0 +1,347 @@
+//! Plan validation: applicability at every step, the goal at every leaf, and the vacuity
+//! audit that refuses knowledge holding only because an agent considers no world possible.
+//!
+//! Validation replays plans by product update on the task's initial state (no contraction, so
+//! world counts are those of the plain semantics) and uses the planners' own definition of
+//! applicability ([`crate::search::space::step`]).
+
+use crate::ground_task::GroundTask;
+use crate::policy::Policy;
+use crate::search::{goal_holds, step, SearchError, Semantics, StepResult};
+use del_core::{AgentId, KripkeModel, WorldId};
+use serde::Serialize;
+
+/// A step that is applicable only through one agent's unfounded knowledge.
+#[derive(Clone, PartialEq, Eq, Debug, Serialize)]
+pub struct VacuousStep {
+    /// The 1-based step along its branch.
+    pub step: usize,
+    /// The action.
+    pub action: String,
+    /// The agent whose relation makes the precondition hold: empty (vacuous knowledge) or
+    /// missing the world itself (false belief).
+    pub agent: String,
+    /// The designated worlds where the precondition holds only so.
+    pub worlds: Vec<String>,
+}
+
+/// The verdict of a validation.
+#[derive(Clone, PartialEq, Eq, Debug, Serialize)]
+pub struct Validation {
+    /// Whether the plan is valid under the semantics asked for.
+    pub valid: bool,
+    /// Why (the first problem, or what was checked).
+    pub reason: String,
+    /// Every step that relies on vacuous knowledge (reported in both semantics; it makes the
+    /// plan invalid only in strict semantics).
+    pub vacuous: Vec<VacuousStep>,
+    /// Every step that relies on a false belief (likewise).
+    pub false_beliefs: Vec<VacuousStep>,
+}
+
+/// A plan that does not belong to the task.
+#[derive(Clone, PartialEq, Eq, Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ValidateError {
+    /// An action the task does not have.
+    #[error("unknown action `{0}`")]
+    UnknownAction(String),
+    /// An outcome that is not an event of its action.
+    #[error("`{event}` is not an event of action `{action}`")]
+    UnknownEvent {
+        /// The action.
+        action: String,
+        /// The event named.
+        event: String,
+    },
+    /// A policy whose node refers to a node it does not have.
+    #[error("policy node {0} does not exist")]
+    DanglingNode(usize),
+    /// The task is malformed.
+    #[error(transparent)]
+    Search(#[from] SearchError),
+}
+
+/// One step of a sequence: an action and optionally the outcome event to follow.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Step {
+    /// The action's name.
+    pub action: String,
+    /// The event, for `action:event`.
+    pub event: Option<String>,
+}
+
+impl Step {
+    /// Reads `action` or `action:event`.
+    #[must_use]
+    pub fn parse(text: &str) -> Self {
+        match text.split_once(':') {
+            Some((action, event)) => Self {
+                action: action.to_owned(),
+                event: Some(event.to_owned()),
+            },
+            None => Self {
+                action: text.to_owned(),
+                event: None,
+            },
+        }
+    }
+}
+
+struct Replay<'t> {
+    task: &'t GroundTask,
+    semantics: Semantics,
+    vacuous: Vec<VacuousStep>,
+    false_beliefs: Vec<VacuousStep>,
+}
+
+/// What one step of a replay led to.
+enum Next {
+    /// The whole update and its outcomes by event name.
+    Applied(KripkeModel, Vec<(String, KripkeModel)>),
+    /// The plan is invalid here.
+    Invalid(String),
+}
+
+impl Replay<'_> {
+    fn step(
+        &mut self,
+        model: &KripkeModel,
+        number: usize,
+        action_name: &str,
+    ) -> Result<Next, ValidateError> {
+        let index = self
+            .task
+            .action_index(action_name)
+            .ok_or_else(|| ValidateError::UnknownAction(action_name.to_owned()))?;
+        let action = &self.task.actions[index];
+        let update = match step(model, action, Semantics::Strict, self.task.update)? {
+            StepResult::NotApplicable { worlds } => {
+                return Ok(Next::Invalid(format!(
+                    "step {number}: {action_name} is not applicable at designated world(s) {}",
+                    names(model, &worlds)
+                )))
+            }
+            StepResult::Unfounded(unfounded) => {
+                let name = |a: &AgentId| self.task.vocab.agent_name(*a).to_owned();
+                let worlds: Vec<String> = unfounded
+                    .worlds
+                    .iter()
+                    .map(|&w| model.world_name(w).into_owned())
+                    .collect();
+                for agent in &unfounded.vacuous {
+                    self.vacuous.push(VacuousStep {
+                        step: number,
+                        action: action_name.to_owned(),
+                        agent: name(agent),
+                        worlds: worlds.clone(),
+                    });
+                }
+                for agent in &unfounded.false_belief {
+                    self.false_beliefs.push(VacuousStep {
+                        step: number,
+                        action: action_name.to_owned(),
+                        agent: name(agent),
+                        worlds: worlds.clone(),
+                    });
+                }
+                if self.semantics == Semantics::Strict {
+                    let mut why = Vec::new();
+                    if !unfounded.vacuous.is_empty() {
+                        let who: Vec<String> = unfounded.vacuous.iter().map(name).collect();
+                        why.push(format!(
+                            "{} consider(s) no world possible (vacuous knowledge)",
+                            who.join(", ")
+                        ));
+                    }
+                    if !unfounded.false_belief.is_empty() {
+                        let who: Vec<String> = unfounded.false_belief.iter().map(name).collect();
+                        why.push(format!(
+                            "{} do(es) not consider the actual world possible (false belief)",
+                            who.join(", ")
+                        ));
+                    }
+                    return Ok(Next::Invalid(format!(
+                        "step {number}: the precondition of {action_name} holds at {} only on unfounded knowledge: {}",
+                        names(model, &unfounded.worlds),
+                        why.join("; ")
+                    )));
+                }
+                model
+                    .update_with(action, self.task.update)
+                    .map_err(SearchError::from)?
+                    .expect("unfounded steps are applicable in plain DEL")
+            }
+            StepResult::Applied(update) => update,
+        };
+        let outcomes = update
+            .outcomes()
+            .into_iter()
+            .map(|o| (action.event(o.event).name().to_owned(), o.model))
+            .collect();
+        Ok(Next::Applied(update.model, outcomes))
+    }
+
+    fn goal(&self, model: &KripkeModel) -> Result<bool, ValidateError> {
+        Ok(goal_holds(model, &self.task.goal, self.semantics).map_err(SearchError::from)?)
+    }
+
+    fn verdict(self, problem: Option<String>, checked: &str) -> Validation {
+        Validation {
+            valid: problem.is_none(),
+            reason: problem.unwrap_or_else(|| checked.to_owned()),
+            vacuous: self.vacuous,
+            false_beliefs: self.false_beliefs,
+        }
+    }
+}
+
+fn names(model: &KripkeModel, worlds: &[WorldId]) -> String {
+    worlds
+        .iter()
+        .map(|&w| model.world_name(w).into_owned())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Validates a sequence: each step must be applicable (strictly, in strict semantics) and
+/// the goal must hold at the end. A step `action:event` follows that outcome, as an executor
+/// that observed it would; a plain step keeps every outcome (the EPDDL semantics of plans).
+///
+/// # Errors
+///
+/// [`ValidateError`] when a step names an action or event the task does not have.
+pub fn validate_sequence(
+    task: &GroundTask,
+    steps: &[Step],
+    semantics: Semantics,
+) -> Result<Validation, ValidateError> {
+    let mut replay = Replay {
+        task,
+        semantics,
+        vacuous: Vec::new(),
+        false_beliefs: Vec::new(),
+    };
+    let mut model = task.initial.clone();
+    for (k, s) in steps.iter().enumerate() {
+        match replay.step(&model, k + 1, &s.action)? {
+            Next::Invalid(reason) => return Ok(replay.verdict(Some(reason), "")),
+            Next::Applied(whole, outcomes) => {
+                model = match &s.event {
+                    None => whole,
+                    Some(event) => {
+                        check_event(task, &s.action, event)?;
+                        match outcomes.into_iter().find(|(name, _)| name == event) {
+                            Some((_, m)) => m,
+                            None => {
+                                let reason = format!(
+                                    "step {}: event {event} of {} does not occur",
+                                    k + 1,
+                                    s.action
+                                );
+                                return Ok(replay.verdict(Some(reason), ""));
+                            }
+                        }
+                    }
+                };
+            }
+        }
+    }
+    if replay.goal(&model)? {
+        Ok(replay.verdict(None, "the goal holds after the last step"))
+    } else {
+        let reason = format!("the goal does not hold after step {}", steps.len());
+        Ok(replay.verdict(Some(reason), ""))
+    }
+}
+
+fn check_event(task: &GroundTask, action: &str, event: &str) -> Result<(), ValidateError> {
+    let index = task
+        .action_index(action)
+        .ok_or_else(|| ValidateError::UnknownAction(action.to_owned()))?;
+    if task.actions[index].event_by_name(event).is_none() {
+        return Err(ValidateError::UnknownEvent {
+            action: action.to_owned(),
+            event: event.to_owned(),
+        });
+    }
+    Ok(())
+}
+
+/// Validates every branch of a policy: applicability at every node, a branch for every
+/// outcome that occurs, the goal at every leaf.
+///
+/// # Errors
+///
+/// [`ValidateError`] when the policy names actions, events or nodes the task or the policy
+/// does not have.
+pub fn validate_policy(
+    task: &GroundTask,
+    policy: &Policy,
+    semantics: Semantics,
+) -> Result<Validation, ValidateError> {
+    let mut replay = Replay {
+        task,
+        semantics,
+        vacuous: Vec::new(),
+        false_beliefs: Vec::new(),
+    };
+    let mut problem = None;
+    let mut leaves = 0usize;
+    let mut stack: Vec<(Option<usize>, KripkeModel, usize)> =
+        vec![(policy.root, task.initial.clone(), 0)];
+    while let Some((node, model, depth)) = stack.pop() {
+        let Some(node) = node else {
+            leaves += 1;
+            if problem.is_none() && !replay.goal(&model)? {
+                problem = Some(format!(
+                    "the goal does not hold at leaf {leaves} (after {depth} steps)"
+                ));
+            }
+            continue;
+        };
+        let n = policy
+            .nodes
+            .get(node)
+            .ok_or(ValidateError::DanglingNode(node))?;
+        if depth > policy.nodes.len() {
+            problem.get_or_insert_with(|| "the policy has a cycle".to_owned());
+            continue;
+        }
+        for branch in &n.branches {
+            if let Some(event) = &branch.event {
+                check_event(task, &n.action, event)?;
+            }
+        }
+        match replay.step(&model, depth + 1, &n.action)? {
+            Next::Invalid(reason) => {
+                problem.get_or_insert(reason);
+            }
+            Next::Applied(whole, outcomes) => {
+                if outcomes.len() == 1 && n.branches.len() == 1 && n.branches[0].event.is_none() {
+                    stack.push((n.branches[0].next, whole, depth + 1));
+                    continue;
+                }
+                for (event, outcome) in outcomes.into_iter().rev() {
+                    match n
+                        .branches
+                        .iter()
+                        .find(|b| b.event.as_deref() == Some(&event))
+                    {
+                        Some(branch) => stack.push((branch.next, outcome, depth + 1)),
+                        None => {
+                            problem.get_or_insert_with(|| {
+                                format!(
+                                    "step {}: outcome {event} of {} has no branch",
+                                    depth + 1,
+                                    n.action
+                                )
+                            });
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(replay.verdict(problem, "every branch is applicable and reaches the goal"))
+}
