@@ -144,3 +144,78 @@ fn grapevine_without_a_library_reports_its_unknown_action_types() {
     // `public-ontic` twice, `private-announcement` once.
     assert_eq!(unknown, [(26, 23), (40, 23), (54, 23)]);
 }
+
+#[test]
+fn the_corpus_gives_exactly_these_warnings() {
+    let root = corpus().canonicalize().unwrap();
+    let mut seen = std::collections::BTreeSet::new();
+    for (domain, problem) in pairs() {
+        let library = domain
+            .ends_with("Grapevine/gra.epddl")
+            .then(|| corpus().join("libraries/intermediate.epddl"));
+        let (sources, diagnostics) = check_pair(&domain, &problem, library.as_deref());
+        for d in diagnostics {
+            let path = Path::new(sources.name(d.span().file))
+                .canonicalize()
+                .unwrap();
+            let relative = path.strip_prefix(&root).unwrap().display().to_string();
+            seen.insert((relative, d.line_col(), format!("{:?}", d.kind())));
+        }
+    }
+    let cc = "domains/Collaboration-through-Communication";
+    let expected = [
+        (format!("{cc}/cc.epddl"), (33, 43), "MissingRequirement"),
+        (
+            format!("{cc}/instances/cc_2_2_3/problem_2.epddl"),
+            (40, 14),
+            "MissingRequirement",
+        ),
+        (
+            format!("{cc}/instances/cc_2_2_3/problem_3.epddl"),
+            (40, 14),
+            "MissingRequirement",
+        ),
+        (
+            format!("{cc}/instances/cc_2_2_3/problem_4.epddl"),
+            (40, 14),
+            "MissingRequirement",
+        ),
+        (
+            format!("{cc}/instances/cc_2_2_3/problem_5.epddl"),
+            (40, 14),
+            "MissingRequirement",
+        ),
+        (
+            format!("{cc}/instances/cc_2_2_3/problem_5.epddl"),
+            (43, 18),
+            "MissingRequirement",
+        ),
+        (
+            format!("{cc}/instances/cc_2_2_3/problem_6.epddl"),
+            (40, 14),
+            "MissingRequirement",
+        ),
+        (
+            format!("{cc}/instances/cc_2_2_3/problem_6.epddl"),
+            (42, 23),
+            "MissingRequirement",
+        ),
+        (
+            "domains/Grapevine/gra.epddl".into(),
+            (54, 52),
+            "PlankDivergence",
+        ),
+        (
+            "domains/Selective-Communication/instances/problem_1.epddl".into(),
+            (30, 9),
+            "SuspiciousRelation",
+        ),
+        (
+            "domains/Selective-Communication/instances/problem_1.epddl".into(),
+            (33, 14),
+            "SuspiciousRelation",
+        ),
+    ]
+    .map(|(f, lc, k)| (f, lc, k.to_string()));
+    assert_eq!(seen, expected.into_iter().collect());
+}

@@ -7,7 +7,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 use del_core::{AtomId, EventId, Observability, WorldId};
-use del_plan::epddl::ground::{ground, Grounding};
+use del_plan::epddl::ground::{ground_with, GroundConfig, Grounding, Scoping};
 use del_plan::epddl::{load_task, SourceMap};
 use serde_json::Value;
 
@@ -18,6 +18,10 @@ fn corpus() -> PathBuf {
 /// Grounds `domains/<domain_dir>/<problem>` with the corpus `intermediate` library, as plank's
 /// counts were measured.
 fn ground_instance(domain_dir: &str, problem: &str) -> Grounding {
+    ground_instance_with(domain_dir, problem, Scoping::Lexical)
+}
+
+fn ground_instance_with(domain_dir: &str, problem: &str, scoping: Scoping) -> Grounding {
     let dir = corpus().join("domains").join(domain_dir);
     let domain_file = std::fs::read_dir(&dir)
         .unwrap()
@@ -32,7 +36,8 @@ fn ground_instance(domain_dir: &str, problem: &str) -> Grounding {
         .unwrap();
     let (loaded, diagnostics) = load_task(&mut sources, d, Some(p), &[l]);
     let loaded = loaded.unwrap_or_else(|| panic!("{diagnostics:?}"));
-    ground(&loaded).unwrap_or_else(|e| panic!("{}", e.display(&sources)))
+    ground_with(&loaded, GroundConfig::new().with_scoping(scoping))
+        .unwrap_or_else(|e| panic!("{}", e.display(&sources)))
 }
 
 /// The rows of GROUND-COUNTS.tsv, expanded to one (domain dir, problem path, counts) each.
@@ -257,6 +262,231 @@ fn compare_with_export(domain_dir: &str, problem: &str, export: &str) {
             );
         }
     }
+}
+
+/// Plank's exported initial state, for evaluating its exported formulas.
+struct PlankModel {
+    labels: BTreeMap<String, BTreeSet<String>>,
+    relations: BTreeMap<String, BTreeMap<String, BTreeSet<String>>>,
+}
+
+impl PlankModel {
+    fn new(state: &Value) -> Self {
+        let labels = state["labels"]
+            .as_object()
+            .unwrap()
+            .iter()
+            .map(|(w, atoms)| (w.clone(), strings(atoms)))
+            .collect();
+        let relations = state["relations"]
+            .as_object()
+            .unwrap()
+            .iter()
+            .map(|(a, r)| {
+                let r = r
+                    .as_object()
+                    .unwrap()
+                    .iter()
+                    .map(|(w, vs)| (w.clone(), strings(vs)))
+                    .collect();
+                (a.clone(), r)
+            })
+            .collect();
+        PlankModel { labels, relations }
+    }
+
+    fn successors(&self, agent: &str, w: &str) -> BTreeSet<String> {
+        self.relations[agent].get(w).cloned().unwrap_or_default()
+    }
+
+    /// Plank's formula JSON evaluated at world `w` (a reference evaluator, independent of
+    /// del-core).
+    fn eval(&self, f: &Value, w: &str) -> bool {
+        if let Some(atom) = f.as_str() {
+            return match atom {
+                "true" => true,
+                "false" => false,
+                _ => self.labels[w].contains(atom),
+            };
+        }
+        if let Some(inner) = f
+            .get("formula")
+            .filter(|_| f.get("connective").is_none() && f.get("modality-name").is_none())
+        {
+            return self.eval(inner, w);
+        }
+        if let Some(c) = f.get("connective").and_then(Value::as_str) {
+            let parts = || f["formulas"].as_array().unwrap().iter();
+            return match c {
+                "not" => !self.eval(&f["formula"], w),
+                "and" => parts().all(|g| self.eval(g, w)),
+                "or" => parts().any(|g| self.eval(g, w)),
+                "imply" => {
+                    let p: Vec<&Value> = parts().collect();
+                    !self.eval(p[0], w) || self.eval(p[1], w)
+                }
+                other => panic!("connective {other}"),
+            };
+        }
+        let name = f["modality-name"].as_str().unwrap();
+        let agents: Vec<String> = f["modality-index"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|a| a.as_str().unwrap().to_string())
+            .collect();
+        let body = &f["formula"];
+        let knows = |a: &str, g: &dyn Fn(&str) -> bool| self.successors(a, w).iter().all(|v| g(v));
+        match name {
+            "box" => agents.iter().all(|a| knows(a, &|v| self.eval(body, v))),
+            "Kw.box" => agents
+                .iter()
+                .all(|a| knows(a, &|v| self.eval(body, v)) || knows(a, &|v| !self.eval(body, v))),
+            "Kw.diamond" => !agents
+                .iter()
+                .all(|a| knows(a, &|v| self.eval(body, v)) || knows(a, &|v| !self.eval(body, v))),
+            "C.box" => {
+                // Every world reachable in one or more steps of the group's relations.
+                let mut seen = BTreeSet::new();
+                let mut frontier = vec![w.to_string()];
+                while let Some(u) = frontier.pop() {
+                    for a in &agents {
+                        for v in self.successors(a, &u) {
+                            if seen.insert(v.clone()) {
+                                frontier.push(v);
+                            }
+                        }
+                    }
+                }
+                seen.iter().all(|v| self.eval(body, v))
+            }
+            other => panic!("modality {other}"),
+        }
+    }
+}
+
+/// Checks that our formulas and plank's exported ones hold at the same initial worlds:
+/// preconditions, effects, observability conditions and the goal.
+fn compare_formulas_with_export(domain_dir: &str, problem: &str, export: &str) {
+    // Plank's exports follow plank's scoping (it only matters for Grapevine).
+    let g = ground_instance_with(domain_dir, problem, Scoping::Plank);
+    let json: Value = serde_json::from_str(
+        &std::fs::read_to_string(corpus().join("ground-json").join(export)).unwrap(),
+    )
+    .unwrap();
+    let plank = PlankModel::new(&json["initial-state"]);
+    let ours_by_label: BTreeMap<BTreeSet<String>, WorldId> =
+        g.initial.worlds().map(|w| (label(&g, w), w)).collect();
+    let pairs: Vec<(String, WorldId)> = plank
+        .labels
+        .iter()
+        .map(|(name, l)| (name.clone(), ours_by_label[l]))
+        .collect();
+    let same = |what: &str, theirs: &Value, ours: &del_core::Formula| {
+        for (pw, ow) in &pairs {
+            assert_eq!(
+                g.initial.holds_at(*ow, ours).unwrap(),
+                plank.eval(theirs, pw),
+                "{export}: {what} at {pw}"
+            );
+        }
+    };
+    same("goal", &json["goal"], &g.goal);
+    let plank_actions = json["actions"].as_object().unwrap();
+    for action in &g.actions {
+        let pa = &plank_actions[action.name()];
+        for e in action.event_ids() {
+            let event = action.event(e);
+            let what = format!("{} / {}", action.name(), event.name());
+            same(
+                &format!("precondition of {what}"),
+                &pa["preconditions"][event.name()],
+                event.precondition(),
+            );
+            for (atom, post) in event.postconditions() {
+                let key = atom_text(&g, *atom);
+                same(
+                    &format!("effect on {key} of {what}"),
+                    &pa["effects"][event.name()][&key],
+                    post,
+                );
+            }
+        }
+        for agent in g.vocab.agents() {
+            let name = g.vocab.agent_name(agent);
+            let conditions = pa["observability-conditions"][name].as_object().unwrap();
+            for (pw, ow) in &pairs {
+                let theirs: Vec<&String> = conditions
+                    .iter()
+                    .filter(|(_, c)| plank.eval(c, pw))
+                    .map(|(t, _)| t)
+                    .collect();
+                let ours = match action.observability(agent) {
+                    Observability::Fixed(f) => *f,
+                    Observability::Conditional(cases) => cases
+                        .iter()
+                        .find(|(c, _)| g.initial.holds_at(*ow, c).unwrap())
+                        .map(|(_, f)| *f)
+                        .unwrap(),
+                };
+                assert_eq!(
+                    theirs,
+                    [&action.frames()[ours.index()].name().to_string()],
+                    "{export}: observability of {name} in {} at {pw}",
+                    action.name()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn formulas_agree_with_the_plank_exports_at_every_initial_world() {
+    for (domain, problem, export) in [
+        (
+            "Coin-in-the-Box",
+            "instances/problem_1.epddl",
+            "Coin-in-the-Box__problem_1.json",
+        ),
+        (
+            "Active-Muddy-Child",
+            "instances/problem_1.epddl",
+            "Active-Muddy-Child__problem_1.json",
+        ),
+        (
+            "Collaboration-through-Communication",
+            "instances/cc_2_2_3/problem_1.epddl",
+            "Collaboration-through-Communication__cc_2_2_3_problem_1.json",
+        ),
+        (
+            "Gossip",
+            "instances/problem_1.epddl",
+            "Gossip__problem_1.json",
+        ),
+        (
+            "Grapevine",
+            "instances/problem_1.epddl",
+            "Grapevine__problem_1.json",
+        ),
+    ] {
+        compare_formulas_with_export(domain, problem, export);
+    }
+}
+
+#[test]
+fn grapevine_tell_differs_between_lexical_and_plank_scoping() {
+    let precondition = |scoping| {
+        let g = ground_instance_with("Grapevine", "instances/problem_1.epddl", scoping);
+        let tell = g.actions.iter().find(|a| a.name() == "tell_A_B").unwrap();
+        let pre = tell.event(EventId::new(0)).precondition().clone();
+        match pre {
+            del_core::Formula::Atom(a) => atom_text(&g, a),
+            other => panic!("{other:?}"),
+        }
+    };
+    // `(tell ?i ?j)` passes `?j` to `(e-tell ?i)`, whose precondition is `(secret ?i)`.
+    assert_eq!(precondition(Scoping::Lexical), "secret_B");
+    assert_eq!(precondition(Scoping::Plank), "secret_A");
 }
 
 #[test]

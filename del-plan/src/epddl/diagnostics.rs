@@ -112,6 +112,9 @@ pub enum DiagnosticKind {
     SuspiciousRelation,
     /// A variable that hides a variable of an enclosing scope.
     ShadowedVariable,
+    /// A construct that delkit and plank (the competition's reference tools) read
+    /// differently; the message says how. See [`ground::Scoping`](super::ground::Scoping).
+    PlankDivergence,
 }
 
 /// One error or warning.

@@ -26,6 +26,8 @@ pub(crate) struct LocalNames<'t> {
 
 pub(crate) struct Grounder<'u, 't> {
     pub(crate) universe: &'u mut Universe<'t>,
+    /// With plank's scoping, a name that is already bound keeps its outer value.
+    outermost_wins: bool,
     /// The truth value of every fact atom (other atoms are `false` here).
     pub(crate) facts: FixedBitSet,
     env: Vec<(&'t str, u32)>,
@@ -33,9 +35,14 @@ pub(crate) struct Grounder<'u, 't> {
 }
 
 impl<'u, 't> Grounder<'u, 't> {
-    pub(crate) fn new(universe: &'u mut Universe<'t>, facts: FixedBitSet) -> Self {
+    pub(crate) fn new(
+        universe: &'u mut Universe<'t>,
+        facts: FixedBitSet,
+        outermost_wins: bool,
+    ) -> Self {
         Grounder {
             universe,
+            outermost_wins,
             facts,
             env: Vec::new(),
             local: None,
@@ -43,6 +50,9 @@ impl<'u, 't> Grounder<'u, 't> {
     }
 
     pub(crate) fn bind(&mut self, name: &'t str, value: u32) {
+        if self.outermost_wins && self.env.iter().any(|(n, _)| *n == name) {
+            return;
+        }
         self.env.push((name, value));
     }
 

@@ -27,6 +27,46 @@ use formulas::Grounder;
 pub use init::MAX_FREE_ATOMS;
 use universe::Universe;
 
+/// How variables that share a name are resolved.
+#[non_exhaustive]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Scoping {
+    /// The innermost binding wins: an event parameter denotes the argument the action passes
+    /// to it, a quantified variable its own values.
+    #[default]
+    Lexical,
+    /// As plank does it: a name bound by an enclosing scope (in particular an action
+    /// parameter) keeps that value in inner scopes of the same name. In the corpus this only
+    /// matters for Grapevine's `tell`, whose event `(e-tell ?j)` names its parameter `?i`:
+    /// plank's published plan for Grapevine is valid only under this scoping. The type checker
+    /// warns about such places ([`DiagnosticKind::PlankDivergence`]).
+    Plank,
+}
+
+/// Options of [`ground_with`], by value.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GroundConfig {
+    scoping: Scoping,
+}
+
+impl GroundConfig {
+    /// The defaults: [`Scoping::Lexical`].
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Sets how variables sharing a name are resolved.
+    pub fn with_scoping(mut self, scoping: Scoping) -> Self {
+        self.scoping = scoping;
+        self
+    }
+
+    /// How variables sharing a name are resolved.
+    pub fn scoping(&self) -> Scoping {
+        self.scoping
+    }
+}
+
 /// A ground planning task.
 #[derive(Debug, Clone)]
 pub struct Grounding {
@@ -65,6 +105,15 @@ pub struct Grounding {
 /// Linear in the number of ground atoms, ground actions and the size of their formulas, plus
 /// the enumeration of the initial theory's valuations.
 pub fn ground(loaded: &LoadedTask) -> Result<Grounding, Diagnostic> {
+    ground_with(loaded, GroundConfig::new())
+}
+
+/// Grounds a loaded task with the given options. See [`ground`].
+///
+/// # Errors
+///
+/// As for [`ground`].
+pub fn ground_with(loaded: &LoadedTask, config: GroundConfig) -> Result<Grounding, Diagnostic> {
     let task = &loaded.task;
     let domain = &task.domain;
     let anchor = domain.name.as_ref().map(|n| n.span);
@@ -96,7 +145,7 @@ pub fn ground(loaded: &LoadedTask) -> Result<Grounding, Diagnostic> {
         grounder_facts.push(AtomId::new(index));
     }
     let is_fact = universe.atom_is_fact.clone();
-    let mut g = Grounder::new(&mut universe, facts);
+    let mut g = Grounder::new(&mut universe, facts, config.scoping == Scoping::Plank);
     let initial = match init {
         InitialState::Explicit(state) => g.explicit_state(state, &vocab)?,
         InitialState::Theory(theory, span) => g.theory_state(theory, *span, &vocab)?,

@@ -292,6 +292,8 @@ impl<'t> Checker<'t> {
                 }
                 Some(sig) => {
                     let params = sig.params.clone();
+                    let event = sig.decl;
+                    self.warn_plank_capture(event, event_ref);
                     self.check_args(
                         &format!("event `{name}`"),
                         event_ref.event.span,
@@ -299,6 +301,35 @@ impl<'t> Checker<'t> {
                         &params,
                     );
                 }
+            }
+        }
+    }
+
+    /// Warns when an event parameter has the name of a variable of the action but receives
+    /// another term: delkit binds the parameter to the argument, while plank resolves the name
+    /// to the action's variable.
+    fn warn_plank_capture(
+        &mut self,
+        event: &'t EventDecl,
+        event_ref: &'t crate::epddl::ast::EventRef,
+    ) {
+        for (param, arg) in event.params.iter().zip(&event_ref.args) {
+            let name = param.name.text.as_str();
+            let passes_itself =
+                matches!(arg, crate::epddl::ast::Term::Variable(v) if v.text == name);
+            if !passes_itself && self.lookup_variable(name).is_some() {
+                self.warning(
+                    DiagnosticKind::PlankDivergence,
+                    arg.span(),
+                    format!(
+                        "event `{}` calls its parameter `{name}`, like a parameter of this action, \
+                         but receives `{}`: delkit binds `{name}` to `{}`, plank to the action's \
+                         `{name}`",
+                        event.name.text,
+                        arg.name().text,
+                        arg.name().text
+                    ),
+                );
             }
         }
     }
