@@ -48,6 +48,12 @@ impl Relation {
         Self { offsets, targets }
     }
 
+    /// Assembles a relation from compressed rows whose rows are already sorted and unique.
+    pub(crate) fn from_csr(offsets: Vec<u32>, targets: Vec<WorldId>) -> Self {
+        debug_assert_eq!(offsets.last().map(|&o| o as usize), Some(targets.len()));
+        Self { offsets, targets }
+    }
+
     /// Builds a relation from per-world successor lists that are already sorted and unique.
     pub(crate) fn from_sorted_lists(lists: impl IntoIterator<Item = Vec<WorldId>>) -> Self {
         let mut offsets = vec![0u32];

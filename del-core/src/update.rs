@@ -320,13 +320,16 @@ fn build_product(
             origin.push((w, e));
         }
     }
+    // Pairs are numbered in the order they are first reached and processed in that order, so
+    // each agent's relation can be written straight into compressed rows.
     let num_agents = model.vocab.num_agents();
-    let mut successors: Vec<Vec<Vec<WorldId>>> = vec![Vec::new(); num_agents];
+    let mut offsets: Vec<Vec<u32>> = vec![vec![0]; num_agents];
+    let mut targets: Vec<Vec<WorldId>> = vec![Vec::new(); num_agents];
     let mut next = 0;
     while next < origin.len() {
         let (w, e) = origin[next];
         for (a, agent_frames) in frames.iter().enumerate() {
-            let mut list = Vec::new();
+            let start = targets[a].len();
             if let Some(q) = agent_frames.at(w) {
                 let frame = &action.frames()[q.index()];
                 for &v in model.successors(AgentId::new(a), w) {
@@ -339,19 +342,22 @@ fn build_product(
                             *slot = origin.len() as u32;
                             origin.push((v, f));
                         }
-                        list.push(WorldId::new(*slot as usize));
+                        targets[a].push(WorldId::new(*slot as usize));
                     }
                 }
             }
-            list.sort_unstable();
-            list.dedup();
-            successors[a].push(list);
+            let row = &mut targets[a][start..];
+            row.sort_unstable();
+            let unique = dedup_sorted(row);
+            targets[a].truncate(start + unique);
+            offsets[a].push(u32::try_from(targets[a].len()).expect("relation exceeds u32 edges"));
         }
         next += 1;
     }
-    let relations = successors
+    let relations = offsets
         .into_iter()
-        .map(Relation::from_sorted_lists)
+        .zip(targets)
+        .map(|(offsets, targets)| Relation::from_csr(offsets, targets))
         .collect();
 
     // Postconditions are evaluated once over the old model, then read per pair.
@@ -384,4 +390,19 @@ fn build_product(
         ),
         origin,
     }
+}
+
+/// Moves the distinct values of a sorted slice to its front; returns how many there are.
+fn dedup_sorted(row: &mut [WorldId]) -> usize {
+    if row.is_empty() {
+        return 0;
+    }
+    let mut kept = 1;
+    for i in 1..row.len() {
+        if row[i] != row[kept - 1] {
+            row[kept] = row[i];
+            kept += 1;
+        }
+    }
+    kept
 }
