@@ -94,6 +94,39 @@ pub struct ScanUpdate {
     pub free_cells: usize,
 }
 
+/// Scratch space for [`integrate_scan_with`]: the cells one scan hit and missed. Reusing it
+/// across scans saves clearing and allocating two grid-sized bit sets per scan; after each scan
+/// only the cells it touched are cleared.
+#[derive(Clone, Debug, Default)]
+pub struct ScanCache {
+    hit: FixedBitSet,
+    missed: FixedBitSet,
+    hits: Vec<usize>,
+    misses: Vec<usize>,
+}
+
+impl ScanCache {
+    /// An empty cache; it grows to the grid on first use.
+    pub fn new() -> ScanCache {
+        ScanCache::default()
+    }
+
+    fn prepare(&mut self, cells: usize) {
+        if self.hit.len() != cells {
+            self.hit = FixedBitSet::with_capacity(cells);
+            self.missed = FixedBitSet::with_capacity(cells);
+        }
+        for &i in &self.hits {
+            self.hit.remove(i);
+        }
+        for &i in &self.misses {
+            self.missed.remove(i);
+        }
+        self.hits.clear();
+        self.misses.clear();
+    }
+}
+
 /// Integrate a scan taken by a sensor at `pose` (world frame) into a log-odds grid.
 ///
 /// Each valid beam is traversed with [`GridRay`] from the sensor to its end point: the cells
@@ -103,8 +136,11 @@ pub struct ScanUpdate {
 /// is not also cleared by another beam of the same scan: an obstacle seen at grazing incidence
 /// is not erased by the neighbouring beam.
 ///
+/// This allocates its scratch space; to integrate many scans, keep a [`ScanCache`] and call
+/// [`integrate_scan_with`].
+///
 /// # Complexity
-/// O(total beam length in cells + cells touched).
+/// O(total beam length in cells + cells of the grid) (the latter to allocate the scratch space).
 ///
 /// # Example
 /// ```
@@ -120,12 +156,21 @@ pub struct ScanUpdate {
 /// # Ok::<(), del_grid::Error>(())
 /// ```
 pub fn integrate_scan(grid: &mut LogOddsGrid, pose: Pose2, scan: &LaserScan) -> ScanUpdate {
+    integrate_scan_with(&mut ScanCache::new(), grid, pose, scan)
+}
+
+/// [`integrate_scan`] with reusable scratch space.
+///
+/// # Complexity
+/// O(total beam length in cells), once the cache has grown to the grid.
+pub fn integrate_scan_with(
+    cache: &mut ScanCache,
+    grid: &mut LogOddsGrid,
+    pose: Pose2,
+    scan: &LaserScan,
+) -> ScanUpdate {
     let geometry = *grid.geometry();
-    let cells = geometry.cell_count();
-    let mut hit = FixedBitSet::with_capacity(cells);
-    let mut missed = FixedBitSet::with_capacity(cells);
-    let mut hits = Vec::new();
-    let mut misses = Vec::new();
+    cache.prepare(geometry.cell_count());
     let mut update = ScanUpdate::default();
     for (beam, &range) in scan.ranges.iter().enumerate() {
         let range = f64::from(range);
@@ -146,11 +191,11 @@ pub fn integrate_scan(grid: &mut LogOddsGrid, pose: Pose2, scan: &LaserScan) -> 
         for (step, cell) in ray.enumerate() {
             let index = cell.y * geometry.width() + cell.x;
             if marks_end && step + 1 == count {
-                if !hit.put(index) {
-                    hits.push(index);
+                if !cache.hit.put(index) {
+                    cache.hits.push(index);
                 }
-            } else if !missed.put(index) {
-                misses.push(index);
+            } else if !cache.missed.put(index) {
+                cache.misses.push(index);
             }
         }
         if marks_end {
@@ -159,14 +204,16 @@ pub fn integrate_scan(grid: &mut LogOddsGrid, pose: Pose2, scan: &LaserScan) -> 
             update.max_range_beams += 1;
         }
     }
-    for &index in &hits {
+    for &index in &cache.hits {
         grid.hit(index);
     }
-    for &index in misses.iter().filter(|&&i| !hit.contains(i)) {
-        grid.miss(index);
-        update.free_cells += 1;
+    for &index in &cache.misses {
+        if !cache.hit.contains(index) {
+            grid.miss(index);
+            update.free_cells += 1;
+        }
     }
-    update.occupied_cells = hits.len();
+    update.occupied_cells = cache.hits.len();
     update
 }
 
@@ -209,6 +256,27 @@ mod tests {
         assert_eq!(update.occupied_cells, 2);
         let occupancy = grid.to_occupancy();
         assert_eq!(occupancy.data(), &[40, 40, 40, 70, 40, 40, 70, -1, -1, -1]);
+    }
+
+    #[test]
+    fn a_reused_cache_gives_the_same_result() {
+        let g = GridGeometry::new(Pose2::default(), 1.0, 10, 1).unwrap();
+        let scans = [
+            LaserScan::new(0.0, 0.0, 0.0, 9.0, vec![3.0, 6.0]).unwrap(),
+            LaserScan::new(0.0, 0.0, 0.0, 9.0, vec![8.0]).unwrap(),
+        ];
+        let mut fresh = LogOddsGrid::new(g, LogOddsConfig::default());
+        let mut cached = fresh.clone();
+        let mut cache = ScanCache::new();
+        for scan in &scans {
+            let a = integrate_scan(&mut fresh, Pose2::new(0.5, 0.5, 0.0), scan);
+            let b = integrate_scan_with(&mut cache, &mut cached, Pose2::new(0.5, 0.5, 0.0), scan);
+            assert_eq!(a, b);
+        }
+        assert_eq!(fresh.to_occupancy(), cached.to_occupancy());
+        // The second scan's beam crosses cells 3 and 6, which the first scan hit: a hit then a
+        // miss is log-odds ln(0.7/0.3) + ln(0.4/0.6) = 0.442, a probability of 0.61.
+        assert_eq!(cached.to_occupancy().data()[3], 61);
     }
 
     #[test]
