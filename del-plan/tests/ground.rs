@@ -22,6 +22,11 @@ fn ground_instance(domain_dir: &str, problem: &str) -> Grounding {
 }
 
 fn ground_instance_with(domain_dir: &str, problem: &str, scoping: Scoping) -> Grounding {
+    try_ground(domain_dir, problem, scoping)
+        .unwrap_or_else(|e| panic!("{domain_dir}/{problem}: {e}"))
+}
+
+fn try_ground(domain_dir: &str, problem: &str, scoping: Scoping) -> Result<Grounding, String> {
     let dir = corpus().join("domains").join(domain_dir);
     let domain_file = std::fs::read_dir(&dir)
         .unwrap()
@@ -36,8 +41,14 @@ fn ground_instance_with(domain_dir: &str, problem: &str, scoping: Scoping) -> Gr
         .unwrap();
     let (loaded, diagnostics) = load_task(&mut sources, d, Some(p), &[l]);
     let loaded = loaded.unwrap_or_else(|| panic!("{diagnostics:?}"));
-    ground_with(&loaded, GroundConfig::new().with_scoping(scoping))
-        .unwrap_or_else(|e| panic!("{}", e.display(&sources)))
+    ground_with(&loaded, GroundConfig::new().with_scoping(scoping)).map_err(|e| {
+        format!(
+            "{:?} at {:?}: {}",
+            e.kind(),
+            e.line_col(),
+            e.display(&sources)
+        )
+    })
 }
 
 /// The rows of GROUND-COUNTS.tsv, expanded to one (domain dir, problem path, counts) each.
@@ -532,4 +543,48 @@ fn grapevine_matches_the_plank_export() {
         "instances/problem_1.epddl",
         "Grapevine__problem_1.json",
     );
+}
+
+#[test]
+fn every_corpus_pair_grounds() {
+    let instances = [
+        ("Active-Muddy-Child", "instances/problem_1.epddl"),
+        ("Blocks-World", "instances/problem_1.epddl"),
+        ("Coin-in-the-Box", "instances/problem_4.epddl"),
+        (
+            "Collaboration-through-Communication",
+            "instances/cc_2_2_3/problem_6.epddl",
+        ),
+        ("Consecutive-Numbers", "instances/cn5.epddl"),
+        ("Gossip", "instances/problem_1.epddl"),
+        ("Grapevine", "instances/problem_1.epddl"),
+        ("N-Consecutive-Numbers", "instances/ncn-1.epddl"),
+        ("Selective-Communication", "instances/problem_1.epddl"),
+    ];
+    for (domain, problem) in instances {
+        let start = std::time::Instant::now();
+        let g = ground_instance(domain, problem);
+        eprintln!(
+            "{domain}/{problem}: {} atoms, {} actions, {} worlds ({} designated) in {:?}",
+            g.vocab.num_atoms(),
+            g.actions.len(),
+            g.initial.num_worlds(),
+            g.initial.designated().len(),
+            start.elapsed()
+        );
+        assert!(g.initial.num_worlds() > 0);
+    }
+}
+
+#[test]
+fn tigers_initial_theory_is_too_large_under_plank_semantics() {
+    // Only `at-knight room1` is fixed among the knight's positions, and `opened` and
+    // `saved-princess` are never mentioned, so 10 atoms stay free: 2^10 × 20 = 20480 worlds,
+    // all in one class of the knight's, which is 419 million edges.
+    let error = try_ground("Tiger", "instances/problem_1.epddl", Scoping::Lexical).unwrap_err();
+    assert!(
+        error.starts_with("InconsistentInitialState at (23, 6)"),
+        "{error}"
+    );
+    assert!(error.contains("more than 67108864 edges"), "{error}");
 }

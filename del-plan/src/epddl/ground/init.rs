@@ -19,8 +19,109 @@ use crate::epddl::diagnostics::{Diagnostic, DiagnosticKind};
 use crate::epddl::source::Span;
 use crate::epddl::typecheck::TypeTable;
 
-/// At most this many free atoms are enumerated (2^24 valuations).
-pub const MAX_FREE_ATOMS: usize = 24;
+/// The largest initial state a theory may produce, in worlds.
+pub const MAX_WORLDS: usize = 1 << 20;
+
+/// The largest initial state a theory may produce, in relation edges (all agents together).
+pub const MAX_EDGES: usize = 1 << 26;
+
+/// A partial valuation: the atoms whose value is known, and their values.
+struct Partial {
+    known: FixedBitSet,
+    value: FixedBitSet,
+}
+
+/// Three-valued evaluation of a propositional formula: `Some(b)` when the known atoms decide
+/// it, `None` when they do not (or when the formula is modal).
+fn eval3(f: &Formula, p: &Partial) -> Option<bool> {
+    match f {
+        Formula::True => Some(true),
+        Formula::False => Some(false),
+        Formula::Atom(a) => p
+            .known
+            .contains(a.index())
+            .then(|| p.value.contains(a.index())),
+        Formula::Not(g) => eval3(g, p).map(|b| !b),
+        Formula::And(gs) => {
+            let mut all = true;
+            for g in gs {
+                match eval3(g, p) {
+                    Some(false) => return Some(false),
+                    None => all = false,
+                    Some(true) => {}
+                }
+            }
+            all.then_some(true)
+        }
+        Formula::Or(gs) => {
+            let mut none = true;
+            for g in gs {
+                match eval3(g, p) {
+                    Some(true) => return Some(true),
+                    None => none = false,
+                    Some(false) => {}
+                }
+            }
+            none.then_some(false)
+        }
+        Formula::Implies(a, b) => match (eval3(a, p), eval3(b, p)) {
+            (Some(false), _) | (_, Some(true)) => Some(true),
+            (Some(true), Some(false)) => Some(false),
+            _ => None,
+        },
+        Formula::Iff(a, b) => Some(eval3(a, p)? == eval3(b, p)?),
+        Formula::OneOf(gs) => {
+            let (mut yes, mut unknown) = (0, 0);
+            for g in gs {
+                match eval3(g, p) {
+                    Some(true) => yes += 1,
+                    None => unknown += 1,
+                    Some(false) => {}
+                }
+            }
+            if yes > 1 {
+                Some(false)
+            } else if unknown == 0 {
+                Some(yes == 1)
+            } else {
+                None
+            }
+        }
+        _ => None,
+    }
+}
+
+/// Calls `found` with every total valuation of `atoms[k..]` (extending `p`) under which `f`
+/// holds, by backtracking with three-valued evaluation: a branch is cut as soon as the
+/// assigned atoms falsify `f`. Stops early when `found` returns `false`.
+fn models(
+    f: &Formula,
+    atoms: &[usize],
+    k: usize,
+    p: &mut Partial,
+    found: &mut dyn FnMut(&FixedBitSet) -> bool,
+) -> bool {
+    let verdict = eval3(f, p);
+    if verdict == Some(false) {
+        return true;
+    }
+    if k == atoms.len() {
+        // Every atom of `f` is assigned, so the verdict is decided (true here).
+        return verdict != Some(true) || found(&p.value);
+    }
+    let atom = atoms[k];
+    p.known.insert(atom);
+    for value in [false, true] {
+        p.value.set(atom, value);
+        if !models(f, atoms, k + 1, p, found) {
+            p.known.set(atom, false);
+            return false;
+        }
+    }
+    p.known.set(atom, false);
+    p.value.set(atom, false);
+    true
+}
 
 /// Evaluates a propositional formula on a valuation; `None` for a modal formula.
 pub(crate) fn eval(f: &Formula, valuation: &FixedBitSet) -> Option<bool> {
@@ -129,8 +230,10 @@ impl<'t> Grounder<'_, 't> {
     ///
     /// # Complexity
     ///
-    /// O(2^f · |theory|) for f free atoms (at most [`MAX_FREE_ATOMS`]), plus O(W · |Kw formulas|)
-    /// for the relations of W worlds.
+    /// Backtracking over the atoms the world formulas mention, cut as soon as a partial
+    /// valuation falsifies them (exponential in the worst case, small on the corpus), times
+    /// 2^u for the u atoms they leave unconstrained; then O(W · |Kw formulas| + edges) for the
+    /// relations of W worlds. At most [`MAX_WORLDS`] worlds and [`MAX_EDGES`] edges are built.
     pub(crate) fn theory_state(
         &mut self,
         theory: &'t List<TheoryFormula>,
@@ -166,24 +269,6 @@ impl<'t> Grounder<'_, 't> {
                 base.set(a, self.facts.contains(a));
             }
         }
-        let free: Vec<usize> = (0..num_atoms).filter(|&a| !fixed.contains(a)).collect();
-        if free.len() > MAX_FREE_ATOMS {
-            return Err(Diagnostic::error(
-                DiagnosticKind::InconsistentInitialState,
-                span,
-                format!(
-                    "the theory leaves {} atoms free ({} valuations); at most {MAX_FREE_ATOMS} \
-                     free atoms are enumerated",
-                    free.len(),
-                    if free.len() < 64 {
-                        (1u64 << free.len()).to_string()
-                    } else {
-                        "too many".into()
-                    }
-                ),
-            )
-            .with_context(Some("initial state".into())));
-        }
         let all_worlds = Formula::and(world_formulas);
         let all_designated = Formula::and(designated_formulas);
         let not_propositional = || {
@@ -193,23 +278,57 @@ impl<'t> Grounder<'_, 't> {
                 "a finitary S5 theory formula is not propositional".to_string(),
             )
         };
+        let too_large = |what: String| {
+            Diagnostic::error(
+                DiagnosticKind::InconsistentInitialState,
+                span,
+                format!("the initial theory allows {what}; delkit builds at most {MAX_WORLDS} worlds and {MAX_EDGES} edges"),
+            )
+            .with_context(Some("initial state".into()))
+        };
+        // Atoms neither fixed nor mentioned by the world formulas take both values in every
+        // model of those formulas; the mentioned ones are searched by backtracking.
+        let mut mentioned = FixedBitSet::with_capacity(num_atoms);
+        for a in all_worlds.atoms() {
+            mentioned.insert(a.index());
+        }
+        let (constrained, unconstrained): (Vec<usize>, Vec<usize>) = (0..num_atoms)
+            .filter(|&a| !fixed.contains(a))
+            .partition(|&a| mentioned.contains(a));
+        if unconstrained.len() >= 63 || (1usize << unconstrained.len()) > MAX_WORLDS {
+            return Err(too_large(format!("2^{} worlds", unconstrained.len())));
+        }
+        let mut partial = Partial {
+            known: fixed.clone(),
+            value: base.clone(),
+        };
         let mut worlds: Vec<FixedBitSet> = Vec::new();
         let mut designated = Vec::new();
-        // Valuations are enumerated as binary counters over the free atoms, the last free atom
-        // varying fastest, as plank does.
-        let total: u64 = 1u64 << free.len();
-        let mut valuation = base.clone();
-        for counter in 0..total {
-            for (k, &atom) in free.iter().enumerate() {
-                let bit = (counter >> (free.len() - 1 - k)) & 1 == 1;
-                valuation.set(atom, bit);
-            }
-            if eval(&all_worlds, &valuation).ok_or_else(not_propositional)? {
-                if eval(&all_designated, &valuation).ok_or_else(not_propositional)? {
-                    designated.push(worlds.len());
+        let mut failure = None;
+        models(&all_worlds, &constrained, 0, &mut partial, &mut |model| {
+            for counter in 0..1u64 << unconstrained.len() {
+                let mut valuation = model.clone();
+                for (k, &atom) in unconstrained.iter().enumerate() {
+                    valuation.set(atom, (counter >> (unconstrained.len() - 1 - k)) & 1 == 1);
                 }
-                worlds.push(valuation.clone());
+                match eval(&all_designated, &valuation) {
+                    None => {
+                        failure = Some(not_propositional());
+                        return false;
+                    }
+                    Some(true) => designated.push(worlds.len()),
+                    Some(false) => {}
+                }
+                worlds.push(valuation);
+                if worlds.len() > MAX_WORLDS {
+                    failure = Some(too_large(format!("more than {MAX_WORLDS} worlds")));
+                    return false;
+                }
             }
+            true
+        });
+        if let Some(failure) = failure {
+            return Err(failure);
         }
         if worlds.is_empty() || designated.is_empty() {
             let what = if worlds.is_empty() {
@@ -231,6 +350,7 @@ impl<'t> Grounder<'_, 't> {
                 w.ones().map(AtomId::new).collect::<Vec<_>>(),
             );
         }
+        let mut edges = 0usize;
         for (a, formulas) in kw_formulas.iter().enumerate() {
             // Worlds that agree on every Kw formula of the agent form one class.
             let mut classes: FxHashMap<Vec<bool>, Vec<WorldId>> = FxHashMap::default();
@@ -247,7 +367,12 @@ impl<'t> Grounder<'_, 't> {
                 class.push(WorldId::new(i));
             }
             for signature in order {
-                builder.add_class(AgentId::new(a), &classes[&signature]);
+                let class = &classes[&signature];
+                edges += class.len() * class.len();
+                if edges > MAX_EDGES {
+                    return Err(too_large(format!("more than {MAX_EDGES} edges")));
+                }
+                builder.add_class(AgentId::new(a), class);
             }
         }
         for d in designated {
@@ -277,5 +402,82 @@ fn fix_literals(f: &Formula, base: &mut FixedBitSet, fixed: &mut FixedBitSet) {
         }
         Formula::And(gs) => gs.iter().for_each(|g| fix_literals(g, base, fixed)),
         _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    const ATOMS: usize = 6;
+
+    fn formula() -> impl Strategy<Value = Formula> {
+        let leaf = prop_oneof![
+            Just(Formula::True),
+            Just(Formula::False),
+            (0..ATOMS).prop_map(|a| Formula::Atom(AtomId::new(a))),
+        ];
+        leaf.prop_recursive(4, 24, 3, |inner| {
+            prop_oneof![
+                inner.clone().prop_map(|f| Formula::Not(Box::new(f))),
+                proptest::collection::vec(inner.clone(), 0..3).prop_map(Formula::And),
+                proptest::collection::vec(inner.clone(), 0..3).prop_map(Formula::Or),
+                (inner.clone(), inner.clone())
+                    .prop_map(|(a, b)| Formula::Implies(Box::new(a), Box::new(b))),
+                (inner.clone(), inner.clone())
+                    .prop_map(|(a, b)| Formula::Iff(Box::new(a), Box::new(b))),
+                proptest::collection::vec(inner, 0..3).prop_map(Formula::OneOf),
+            ]
+        })
+    }
+
+    fn valuation(bits: u32) -> FixedBitSet {
+        let mut v = FixedBitSet::with_capacity(ATOMS);
+        for a in 0..ATOMS {
+            v.set(a, bits >> a & 1 == 1);
+        }
+        v
+    }
+
+    proptest! {
+        /// The backtracking enumeration finds exactly the valuations that brute force finds,
+        /// with some atoms fixed beforehand.
+        #[test]
+        fn models_agree_with_brute_force(f in formula(), fixed_mask in 0u32..(1 << ATOMS), fixed_values in 0u32..(1 << ATOMS)) {
+            let search: Vec<usize> = (0..ATOMS).filter(|a| fixed_mask >> a & 1 == 0).collect();
+            let mut partial = Partial {
+                known: valuation(fixed_mask),
+                value: valuation(fixed_values & fixed_mask),
+            };
+            let mut found = Vec::new();
+            models(&f, &search, 0, &mut partial, &mut |m| {
+                found.push(m.clone());
+                true
+            });
+            let expected: Vec<FixedBitSet> = (0u32..1 << ATOMS)
+                .filter(|bits| bits & fixed_mask == fixed_values & fixed_mask)
+                .map(valuation)
+                .filter(|v| eval(&f, v) == Some(true))
+                .collect();
+            let as_set = |vs: &[FixedBitSet]| -> std::collections::BTreeSet<Vec<usize>> {
+                vs.iter().map(|v| v.ones().collect()).collect()
+            };
+            prop_assert_eq!(found.len(), expected.len());
+            prop_assert_eq!(as_set(&found), as_set(&expected));
+        }
+
+        /// Three-valued evaluation never contradicts the total evaluation of any completion.
+        #[test]
+        fn three_valued_evaluation_is_sound(f in formula(), known in 0u32..(1 << ATOMS), bits in 0u32..(1 << ATOMS)) {
+            let partial = Partial { known: valuation(known), value: valuation(bits & known) };
+            if let Some(verdict) = eval3(&f, &partial) {
+                for completion in 0u32..1 << ATOMS {
+                    if completion & known == bits & known {
+                        prop_assert_eq!(eval(&f, &valuation(completion)), Some(verdict));
+                    }
+                }
+            }
+        }
     }
 }

@@ -24,7 +24,7 @@ use super::diagnostics::{Diagnostic, DiagnosticKind};
 use super::task::LoadedTask;
 use actions::ActionContext;
 use formulas::Grounder;
-pub use init::MAX_FREE_ATOMS;
+pub use init::{MAX_EDGES, MAX_WORLDS};
 use universe::Universe;
 
 /// How variables that share a name are resolved.
@@ -97,8 +97,8 @@ pub struct Grounding {
 /// # Errors
 ///
 /// A diagnostic when the task has errors or no problem, when a list-comprehension condition
-/// is not static, when the initial theory is inconsistent or leaves more than
-/// [`MAX_FREE_ATOMS`] atoms free, or when `del-core` rejects a model.
+/// is not static, when the initial theory is inconsistent or allows more than [`MAX_WORLDS`]
+/// worlds or [`MAX_EDGES`] edges, or when `del-core` rejects a model.
 ///
 /// # Complexity
 ///
