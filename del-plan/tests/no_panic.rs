@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use del_plan::epddl::ground::ground;
 use del_plan::epddl::{load_task, parse_file, DiagnosticKind, SourceMap, MAX_NESTING};
 use proptest::prelude::*;
 
@@ -14,7 +15,15 @@ fn corpus_file(relative: &str) -> String {
 }
 
 /// Domain/problem pairs whose mutations are checked together.
-const PAIRS: [(&str, &str); 5] = [
+const PAIRS: [(&str, &str); 7] = [
+    (
+        "domains/Grapevine/gra.epddl",
+        "domains/Grapevine/instances/problem_1.epddl",
+    ),
+    (
+        "domains/Collaboration-through-Communication/cc.epddl",
+        "domains/Collaboration-through-Communication/instances/cc_2_2_3/problem_3.epddl",
+    ),
     (
         "domains/Coin-in-the-Box/cb.epddl",
         "domains/Coin-in-the-Box/instances/problem_5.epddl",
@@ -120,9 +129,15 @@ fn check_pair(domain: &str, problem: &str) {
     let mut sources = SourceMap::new();
     let d = sources.add("d.epddl", domain);
     let p = sources.add("p.epddl", problem);
-    let (_, diagnostics) = load_task(&mut sources, d, Some(p), &[]);
+    let (loaded, diagnostics) = load_task(&mut sources, d, Some(p), &[]);
     for d in &diagnostics {
         let _ = d.display(&sources).to_string();
+    }
+    // A mutation that still checks must also ground (or fail with a diagnostic).
+    if let Some(loaded) = loaded.filter(|l| !l.checked.has_errors()) {
+        if let Err(e) = ground(&loaded) {
+            let _ = e.display(&sources).to_string();
+        }
     }
 }
 
