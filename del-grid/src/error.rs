@@ -42,8 +42,8 @@ pub enum ErrorKind {
     Image {
         /// The image file.
         file: PathBuf,
-        /// The byte offset at which the fault was found.
-        offset: usize,
+        /// The byte offset at which the fault was found, when the fault has one.
+        offset: Option<usize>,
         /// What is wrong.
         message: String,
     },
@@ -149,7 +149,10 @@ impl fmt::Display for Error {
                 file,
                 offset,
                 message,
-            } => write!(f, "{} (byte {offset}): {message}", file.display()),
+            } => match offset {
+                Some(offset) => write!(f, "{} (byte {offset}): {message}", file.display()),
+                None => write!(f, "{}: {message}", file.display()),
+            },
             ErrorKind::GeometryMismatch {
                 expected,
                 found,

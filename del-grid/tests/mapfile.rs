@@ -3,7 +3,7 @@
 use std::fs;
 use std::path::Path;
 
-use del_grid::mapfile::{self, load_map, save_map, MapMode, SaveOptions};
+use del_grid::mapfile::{self, load_map, save_map, ImageFormat, MapMode, Picture, SaveOptions};
 use del_grid::{ErrorKind, GridGeometry, OccupancyGrid, Pose2, Thresholds};
 use proptest::prelude::*;
 
@@ -66,6 +66,33 @@ proptest! {
     }
 
     #[test]
+    fn png_round_trips_are_exact_in_every_mode(grid in grid_with(any_value()), negate in any::<bool>()) {
+        let dir = tempfile::tempdir().unwrap();
+        let t = Thresholds::default();
+        let trinarised: Vec<i8> = grid
+            .states(&t)
+            .map(|s| match s {
+                del_grid::CellState::Free => 0,
+                del_grid::CellState::Occupied => 100,
+                del_grid::CellState::Unknown => -1,
+            })
+            .collect();
+        let cases = [
+            (MapMode::Trinary, t, trinarised),
+            (MapMode::Raw, t, grid.data().to_vec()),
+            (MapMode::Scale, Thresholds::new(1.0, 0.0).unwrap(), grid.data().to_vec()),
+        ];
+        for (mode, thresholds, expected) in cases {
+            let path = dir.path().join(format!("{}.yaml", mode.as_str()));
+            let options = SaveOptions { mode, format: ImageFormat::Png, negate, thresholds };
+            save_map(&grid, &path, &options).unwrap();
+            let loaded = load_map(&path).unwrap();
+            prop_assert_eq!(loaded.grid.data(), &expected[..], "{:?}", mode);
+            prop_assert!(loaded.image_path.extension().is_some_and(|e| e == "png"));
+        }
+    }
+
+    #[test]
     fn scale_with_thresholds_zero_and_one_is_exact(grid in grid_with(0i8..=100), negate in any::<bool>()) {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("scale.yaml");
@@ -73,6 +100,7 @@ proptest! {
             mode: MapMode::Scale,
             negate,
             thresholds: Thresholds::new(1.0, 0.0).unwrap(),
+            ..SaveOptions::default()
         };
         save_map(&grid, &path, &options).unwrap();
         prop_assert_eq!(load_map(&path).unwrap().grid, grid);
@@ -183,7 +211,7 @@ fn malformed_images_name_the_image_file() {
     let dir = tempfile::tempdir().unwrap();
     for (pgm, expected) in [
         (&b"P5 2 2 255\n\xfe\xfe"[..], "truncated"),
-        (b"GIF89a", "not a PGM"),
+        (b"GIF89a", "neither a PGM"),
         (b"P5 2 2 15\n\x00\x00\x00\x00", "maxval 15"),
     ] {
         let path = write_map(dir.path(), GOOD_YAML, pgm);
@@ -250,6 +278,47 @@ fn a_failed_save_leaves_the_good_map_in_place() {
 }
 
 #[test]
+fn a_transparent_pixel_reads_unknown() {
+    let dir = tempfile::tempdir().unwrap();
+    let picture = Picture {
+        width: 2,
+        height: 1,
+        pixels: vec![0, 0],
+        alpha: Some(vec![255, 0]),
+    };
+    fs::write(
+        dir.path().join("m.png"),
+        picture.encode(ImageFormat::Png).unwrap(),
+    )
+    .unwrap();
+    let path = dir.path().join("m.yaml");
+    fs::write(&path, GOOD_YAML.replace("m.pgm", "m.png")).unwrap();
+    assert_eq!(load_map(&path).unwrap().grid.data(), &[100, -1]);
+    // A PGM cannot hold the transparent pixel: refused rather than written opaque.
+    let error = picture.encode(ImageFormat::Pgm).unwrap_err();
+    assert!(
+        error.to_string().contains("pixel 1 is transparent"),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_picture_of_the_wrong_size_is_refused() {
+    let metadata = mapfile::parse_metadata(GOOD_YAML, Path::new("m.yaml")).unwrap();
+    let picture = Picture {
+        width: 2,
+        height: 2,
+        pixels: vec![0; 3],
+        alpha: None,
+    };
+    let error = mapfile::decode(&picture, &metadata, Path::new("m.pgm")).unwrap_err();
+    assert!(
+        error.to_string().contains("pixels holds 3 values"),
+        "{error}"
+    );
+}
+
+#[test]
 fn raw_pixels_that_are_not_values_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let path = write_map(
@@ -277,6 +346,9 @@ proptest! {
         let mut plain = b"P2 2 2 255 ".to_vec();
         plain.extend_from_slice(&bytes);
         let _ = mapfile::parse_pgm(&plain, Path::new("fuzz.pgm"));
+        let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+        png.extend_from_slice(&bytes);
+        let _ = mapfile::parse_image(&png, Path::new("fuzz.png"));
     }
 
     /// Any text, and any single-line corruption of a good file: an error or metadata, never a

@@ -1,4 +1,7 @@
-//! Map files as nav2 map_server reads them and map_saver writes them: a PGM image and a YAML file.
+//! Map files as nav2 map_server reads them and map_saver writes them: an image and a YAML file.
+//!
+//! The image is a PGM (what map_saver writes by default) or a PNG (which can carry the alpha
+//! channel scale mode uses for unknown cells).
 //!
 //! The image's first row is the *top* of the map, while a grid's row 0 lies at the origin (the
 //! bottom): [`decode`] and [`encode`] flip the rows. Pixels map to occupancy as in map_server:
@@ -8,9 +11,12 @@
 //!   `free_thresh`, unknown (−1) otherwise. Written as 0 / 254 / 205, as map_saver writes it;
 //!   so grey 205 (occupancy 0.19608) reads back unknown against `free_thresh: 0.196`.
 //! - **scale**: as trinary at the ends, `rint(100 (occ − free) / (occupied − free))` in
-//!   between. A PGM has no alpha channel, so a grid with unknown cells cannot be written in this
-//!   mode ([`ErrorKind::Unrepresentable`]) rather than be written wrong. With thresholds 0 and 1
-//!   every value 0..=100 round-trips exactly.
+//!   between; unknown cells are written as transparent pixels. A PGM has no alpha channel, so a
+//!   grid with unknown cells cannot be written to one in this mode
+//!   ([`ErrorKind::Unrepresentable`]) rather than be written wrong. With thresholds 0 and 1 every
+//!   value 0..=100 round-trips exactly.
+//! - In trinary and scale mode a pixel that is not fully opaque reads as unknown, as in
+//!   map_server.
 //! - **raw**: the pixel is the value, 255 is unknown; `negate` does not apply. Other pixels
 //!   (101..=254) are refused, where map_server would quietly read them as unknown.
 //!
@@ -18,13 +24,17 @@
 //! write never leaves a broken file where a good one was.
 
 mod pgm;
+mod picture;
+mod png_file;
 mod yaml;
 
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-pub use pgm::{parse_pgm, Pgm};
+pub use pgm::parse_pgm;
+pub use picture::{parse_image, ImageFormat, Picture};
+pub use png_file::parse_png;
 pub use yaml::{parse_metadata, MapMetadata, MapMode};
 
 use crate::error::{Error, ErrorKind};
@@ -63,7 +73,7 @@ pub fn load_map(yaml_path: impl AsRef<Path>) -> Result<LoadedMap, Error> {
         .unwrap_or_else(|| Path::new(""))
         .join(&metadata.image);
     let bytes = fs::read(&image_path).map_err(|e| Error::io(&image_path, e))?;
-    let image = parse_pgm(&bytes, &image_path)?;
+    let image = parse_image(&bytes, &image_path)?;
     let grid = decode(&image, &metadata, &image_path)?;
     Ok(LoadedMap {
         grid,
@@ -76,7 +86,11 @@ pub fn load_map(yaml_path: impl AsRef<Path>) -> Result<LoadedMap, Error> {
 ///
 /// # Errors
 /// [`ErrorKind::Image`] for a raw-mode pixel outside 0..=100 and 255.
-pub fn decode(image: &Pgm, metadata: &MapMetadata, file: &Path) -> Result<OccupancyGrid, Error> {
+pub fn decode(
+    image: &Picture,
+    metadata: &MapMetadata,
+    file: &Path,
+) -> Result<OccupancyGrid, Error> {
     let geometry = GridGeometry::new(
         metadata.origin,
         metadata.resolution,
@@ -85,19 +99,32 @@ pub fn decode(image: &Pgm, metadata: &MapMetadata, file: &Path) -> Result<Occupa
     )?;
     let thresholds = metadata.thresholds;
     let mut data = vec![UNKNOWN; geometry.cell_count()];
+    let cells = geometry.cell_count();
+    if image.pixels.len() != cells {
+        return Err(Error::data_length("pixels", cells, image.pixels.len()));
+    }
+    if let Some(alpha) = image.alpha.as_ref().filter(|a| a.len() != cells) {
+        return Err(Error::data_length("alpha", cells, alpha.len()));
+    }
     for (picture_row, pixels) in image.pixels.chunks_exact(image.width).enumerate() {
         let grid_row = image.height - 1 - picture_row;
         let cells = &mut data[grid_row * image.width..(grid_row + 1) * image.width];
         for (column, (&pixel, cell)) in pixels.iter().zip(cells).enumerate() {
-            *cell = decode_pixel(pixel, metadata.mode, metadata.negate, &thresholds).ok_or_else(|| {
-                Error::new(ErrorKind::Image {
-                    file: file.to_path_buf(),
-                    offset: picture_row * image.width + column,
-                    message: format!(
-                        "raw pixel {pixel} at row {picture_row}, column {column} is neither 0..=100 nor 255"
-                    ),
-                })
-            })?;
+            let index = picture_row * image.width + column;
+            let transparent = image.alpha.as_ref().is_some_and(|a| a[index] < 255);
+            *cell = if transparent && metadata.mode != MapMode::Raw {
+                UNKNOWN
+            } else {
+                decode_pixel(pixel, metadata.mode, metadata.negate, &thresholds).ok_or_else(|| {
+                    Error::new(ErrorKind::Image {
+                        file: file.to_path_buf(),
+                        offset: None,
+                        message: format!(
+                            "raw pixel {pixel} at row {picture_row}, column {column} is neither 0..=100 nor 255"
+                        ),
+                    })
+                })?
+            };
         }
     }
     OccupancyGrid::from_data(geometry, data)
@@ -129,6 +156,9 @@ fn decode_pixel(pixel: u8, mode: MapMode, negate: bool, thresholds: &Thresholds)
 pub struct SaveOptions {
     /// The mode to write.
     pub mode: MapMode,
+    /// The image format: PGM (map_saver's default) or PNG (needed for unknown cells in scale
+    /// mode).
+    pub format: ImageFormat,
     /// Whether to write white as occupied.
     pub negate: bool,
     /// The thresholds: in trinary mode they decide each cell and are written as map_saver writes
@@ -141,42 +171,36 @@ impl Default for SaveOptions {
     fn default() -> SaveOptions {
         SaveOptions {
             mode: MapMode::Trinary,
+            format: ImageFormat::Pgm,
             negate: false,
             thresholds: Thresholds::default(),
         }
     }
 }
 
-/// The image and metadata of a grid (the metadata names `image`).
+/// The picture and metadata of a grid (the metadata names `image`).
 ///
-/// # Errors
-/// [`ErrorKind::Unrepresentable`] for unknown cells in scale mode.
-pub fn encode(
-    grid: &OccupancyGrid,
-    options: &SaveOptions,
-    image: &Path,
-) -> Result<(Pgm, MapMetadata), Error> {
+/// In scale mode unknown cells become transparent pixels (grey 128, alpha 0, as map_saver writes
+/// them); in the other modes the picture is opaque. Whether the picture fits a format is checked
+/// when it is encoded ([`Picture::encode`]).
+pub fn encode(grid: &OccupancyGrid, options: &SaveOptions, image: &Path) -> (Picture, MapMetadata) {
     let geometry = grid.geometry();
     let (width, height) = (geometry.width(), geometry.height());
-    if options.mode == MapMode::Scale {
-        if let Some(index) = grid.data().iter().position(|&v| v == UNKNOWN) {
-            return Err(Error::new(ErrorKind::Unrepresentable {
-                message: format!(
-                    "cell {index} is unknown, and scale mode can only write unknown cells as transparent pixels, which a PGM cannot hold; write trinary or raw instead"
-                ),
-            }));
-        }
-    }
     let written_thresholds = match options.mode {
         MapMode::Trinary => Thresholds::default(),
         _ => options.thresholds,
     };
+    let transparent_unknown = options.mode == MapMode::Scale && grid.data().contains(&UNKNOWN);
     let mut pixels = vec![0; width * height];
+    let mut alpha = transparent_unknown.then(|| vec![255; width * height]);
     for (grid_row, cells) in grid.data().chunks_exact(width).enumerate() {
         let picture_row = height - 1 - grid_row;
-        let out = &mut pixels[picture_row * width..(picture_row + 1) * width];
-        for (pixel, &value) in out.iter_mut().zip(cells) {
+        let span = picture_row * width..(picture_row + 1) * width;
+        for (x, (pixel, &value)) in pixels[span.clone()].iter_mut().zip(cells).enumerate() {
             *pixel = encode_value(value, options);
+            if let (Some(alpha), UNKNOWN) = (alpha.as_mut(), value) {
+                alpha[span.start + x] = 0;
+            }
         }
     }
     let metadata = MapMetadata {
@@ -187,14 +211,13 @@ pub fn encode(
         negate: options.negate,
         thresholds: written_thresholds,
     };
-    Ok((
-        Pgm {
-            width,
-            height,
-            pixels,
-        },
-        metadata,
-    ))
+    let picture = Picture {
+        width,
+        height,
+        pixels,
+        alpha,
+    };
+    (picture, metadata)
 }
 
 fn encode_value(value: i8, options: &SaveOptions) -> u8 {
@@ -205,6 +228,7 @@ fn encode_value(value: i8, options: &SaveOptions) -> u8 {
             CellState::Occupied => 0,
             CellState::Unknown => 205,
         },
+        MapMode::Scale if value == UNKNOWN => 128,
         MapMode::Scale => {
             let span = options.thresholds.occupied() - options.thresholds.free();
             let occupancy = options.thresholds.free() + f64::from(value) / 100.0 * span;
@@ -218,7 +242,8 @@ fn encode_value(value: i8, options: &SaveOptions) -> u8 {
     }
 }
 
-/// Write a grid as a map: `<yaml_path>` and an image beside it named after it with `.pgm`.
+/// Write a grid as a map: `<yaml_path>` and an image beside it named after it, with the
+/// extension of the format (`.pgm` or `.png`).
 ///
 /// Both files are encoded in memory first, then each is written to a temporary file in its
 /// directory and renamed over its target: an error leaves any previous map as it was (the
@@ -226,20 +251,20 @@ fn encode_value(value: i8, options: &SaveOptions) -> u8 {
 /// old YAML, whose image name is the same).
 ///
 /// # Errors
-/// [`ErrorKind::Unrepresentable`] (see [`encode`]), [`ErrorKind::Io`] naming the file.
+/// [`ErrorKind::Unrepresentable`] (see [`Picture::encode`]), [`ErrorKind::Io`] naming the file.
 pub fn save_map(
     grid: &OccupancyGrid,
     yaml_path: impl AsRef<Path>,
     options: &SaveOptions,
 ) -> Result<(), Error> {
     let yaml_path = yaml_path.as_ref();
-    let image_path = yaml_path.with_extension("pgm");
+    let image_path = yaml_path.with_extension(options.format.extension());
     let image_name = image_path
         .file_name()
         .map(PathBuf::from)
         .ok_or_else(|| Error::out_of_range("yaml_path", yaml_path.display(), "a file path"))?;
-    let (image, metadata) = encode(grid, options, &image_name)?;
-    let image_bytes = image.encode();
+    let (image, metadata) = encode(grid, options, &image_name);
+    let image_bytes = image.encode(options.format)?;
     let yaml_text = metadata.to_yaml();
     let image_temp = write_temporary(&image_path, &image_bytes)?;
     let yaml_temp = match write_temporary(yaml_path, yaml_text.as_bytes()) {
@@ -314,11 +339,7 @@ mod tests {
 
     #[test]
     fn grey_205_is_unknown_and_would_be_free_at_0_25() {
-        let image = Pgm {
-            width: 3,
-            height: 1,
-            pixels: vec![0, 205, 254],
-        };
+        let image = Picture::opaque(3, 1, vec![0, 205, 254]);
         let file = Path::new("m.pgm");
         let grid = decode(
             &image,
@@ -338,11 +359,7 @@ mod tests {
 
     #[test]
     fn picture_rows_are_flipped() {
-        let image = Pgm {
-            width: 2,
-            height: 2,
-            pixels: vec![0, 254, 254, 254],
-        };
+        let image = Picture::opaque(2, 2, vec![0, 254, 254, 254]);
         let grid = decode(
             &image,
             &metadata(MapMode::Trinary, Thresholds::default()),
@@ -355,11 +372,7 @@ mod tests {
 
     #[test]
     fn raw_pixels_out_of_range_are_refused() {
-        let image = Pgm {
-            width: 2,
-            height: 1,
-            pixels: vec![100, 180],
-        };
+        let image = Picture::opaque(2, 1, vec![100, 180]);
         let e = decode(
             &image,
             &metadata(MapMode::Raw, Thresholds::default()),

@@ -1,32 +1,22 @@
-//! Binary (P5) and plain (P2) PGM images with 8-bit samples: the picture half of a map file.
+//! Binary (P5) and plain (P2) PGM images with 8-bit samples, as map_saver writes them.
 
 use std::path::Path;
 
 use crate::error::{Error, ErrorKind};
 
-/// A greyscale image, rows top to bottom as in the file.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Pgm {
-    /// Pixels per row.
-    pub width: usize,
-    /// Rows.
-    pub height: usize,
-    /// `width * height` samples, row-major, first row at the top of the picture.
-    pub pixels: Vec<u8>,
-}
+use super::picture::Picture;
 
-impl Pgm {
-    /// The binary (P5) encoding, maxval 255, as map_saver writes it.
-    pub fn encode(&self) -> Vec<u8> {
-        let header = format!(
-            "P5\n# CREATOR: del-grid\n{} {}\n255\n",
-            self.width, self.height
-        );
-        let mut bytes = Vec::with_capacity(header.len() + self.pixels.len());
-        bytes.extend_from_slice(header.as_bytes());
-        bytes.extend_from_slice(&self.pixels);
-        bytes
-    }
+/// The binary (P5) encoding, maxval 255, as map_saver writes it (the alpha channel, if any, is
+/// the caller's to have checked).
+pub(super) fn encode_pgm(picture: &Picture) -> Vec<u8> {
+    let header = format!(
+        "P5\n# CREATOR: del-grid\n{} {}\n255\n",
+        picture.width, picture.height
+    );
+    let mut bytes = Vec::with_capacity(header.len() + picture.pixels.len());
+    bytes.extend_from_slice(header.as_bytes());
+    bytes.extend_from_slice(&picture.pixels);
+    bytes
 }
 
 /// A reader over the header tokens of a PGM.
@@ -40,7 +30,7 @@ impl Header<'_> {
     fn error(&self, offset: usize, message: impl Into<String>) -> Error {
         Error::new(ErrorKind::Image {
             file: self.file.to_path_buf(),
-            offset,
+            offset: Some(offset),
             message: message.into(),
         })
     }
@@ -89,7 +79,7 @@ impl Header<'_> {
 /// [`ErrorKind::Image`] naming the file and byte offset: a magic other than `P5` or `P2`, a
 /// missing or malformed width, height or maxval, a maxval other than 255, a zero size, too few
 /// or too many samples, a plain sample above 255.
-pub fn parse_pgm(bytes: &[u8], file: &Path) -> Result<Pgm, Error> {
+pub fn parse_pgm(bytes: &[u8], file: &Path) -> Result<Picture, Error> {
     let mut header = Header {
         bytes,
         position: 0,
@@ -165,11 +155,7 @@ pub fn parse_pgm(bytes: &[u8], file: &Path) -> Result<Pgm, Error> {
         }
         pixels
     };
-    Ok(Pgm {
-        width,
-        height,
-        pixels,
-    })
+    Ok(Picture::opaque(width, height, pixels))
 }
 
 #[cfg(test)]
@@ -178,13 +164,9 @@ mod tests {
 
     #[test]
     fn binary_and_plain_read_alike() {
-        let image = Pgm {
-            width: 3,
-            height: 2,
-            pixels: vec![0, 205, 254, 254, 254, 0],
-        };
+        let image = Picture::opaque(3, 2, vec![0, 205, 254, 254, 254, 0]);
         let file = Path::new("m.pgm");
-        assert_eq!(parse_pgm(&image.encode(), file).unwrap(), image);
+        assert_eq!(parse_pgm(&encode_pgm(&image), file).unwrap(), image);
         let plain = b"P2\n# comment\n3 2\n255\n0 205 254\n254 254 0\n";
         assert_eq!(parse_pgm(plain, file).unwrap(), image);
     }
