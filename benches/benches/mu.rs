@@ -201,16 +201,19 @@ fn bfs(p: &Prepared) -> Vec<Vec<u32>> {
         .collect()
 }
 
-fn median(mut f: impl FnMut(), runs: usize) -> Duration {
-    let mut times: Vec<Duration> = (0..runs)
-        .map(|_| {
-            let t = Instant::now();
-            f();
-            t.elapsed()
-        })
-        .collect();
-    times.sort();
-    times[runs / 2]
+/// The medians of `runs` timings of `a` and of `b`, taken alternately so that both see the
+/// same machine load.
+fn paired_medians(mut a: impl FnMut(), mut b: impl FnMut(), runs: usize) -> (Duration, Duration) {
+    let time = |f: &mut dyn FnMut()| {
+        let t = Instant::now();
+        f();
+        t.elapsed()
+    };
+    let (mut ta, mut tb): (Vec<Duration>, Vec<Duration>) =
+        (0..runs).map(|_| (time(&mut a), time(&mut b))).unzip();
+    ta.sort();
+    tb.sort();
+    (ta[runs / 2], tb[runs / 2])
 }
 
 fn main() {
@@ -261,11 +264,11 @@ fn main() {
         group.bench_function("bfs_baseline", |b| b.iter(|| black_box(bfs(&prepared))));
         group.finish();
 
-        let fast_time = median(
+        let (fast_time, bfs_time) = paired_medians(
             || drop(black_box(evaluator.evaluate(&formula, &d).unwrap())),
-            21,
+            || drop(black_box(bfs(&prepared))),
+            51,
         );
-        let bfs_time = median(|| drop(black_box(bfs(&prepared))), 21);
         let reference_time = (!skip_reference).then(|| {
             let t = Instant::now();
             let slow = reference::evaluate(&formula, &d, &Config::new()).unwrap();

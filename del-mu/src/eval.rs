@@ -546,39 +546,72 @@ impl<'ir> Solver<'ir> {
     }
 }
 
-/// μZ. (T ∨ (S ∧ ◇Z)) by frontier propagation over padded planes: stage 1 is T, stage k + 1
-/// the cells of S not yet reached next to a cell of stage k. Returns the iteration count.
+/// A stage-array entry for a cell the route may not enter (outside S, or the border).
+const BLOCKED: u32 = u32::MAX;
+
+/// μZ. (T ∨ (S ∧ ◇Z)) by frontier propagation over padded arrays: stage 1 is T, stage k + 1
+/// the cells of S not yet reached next to a cell of stage k. Worlds do not interact through ◇,
+/// so each world is solved on its own (its arrays stay in cache), with one flat queue in which
+/// the cells of each stage follow those of the stage before. The stage array starts with
+/// [`BLOCKED`] outside S, so a move is admitted by one comparison. Returns the iteration count,
+/// the largest stage over all worlds.
 fn reach(
     ctx: &Ctx,
     target: &Planes,
     safe: &Option<Rc<Planes>>,
     region: &mut Planes,
-    stages: &mut [u32],
+    stages: &mut Vec<u32>,
 ) -> usize {
     let safe: &Planes = safe.as_deref().unwrap_or(&ctx.interior);
-    let mut frontier: Vec<u32> = target.ones().collect();
-    let mut next = Vec::with_capacity(frontier.len());
-    for &g in &frontier {
-        stages[g as usize] = 1;
-    }
-    let mut round = 0u32;
-    while !frontier.is_empty() {
-        round += 1;
-        for &g in &frontier {
-            region.insert(g);
+    *stages = safe.to_values(0, BLOCKED);
+    // A fixed number of moves lets the compiler unroll the innermost loop.
+    let deepest = match ctx.offsets[..] {
+        [a, b, c, d] => reach_with([a, b, c, d], ctx, target, stages),
+        [a, b, c, d, e, f, g, h] => reach_with([a, b, c, d, e, f, g, h], ctx, target, stages),
+        _ => unreachable!("connectivity has four or eight moves"),
+    };
+    for s in stages.iter_mut() {
+        if *s == BLOCKED {
+            *s = 0;
         }
-        next.clear();
-        for &g in &frontier {
-            for &o in &ctx.offsets {
-                let h = neighbour(g, o);
-                // The border of `safe` is zero, so no move leaves the grid.
-                if stages[h as usize] == 0 && safe.contains(h) {
-                    stages[h as usize] = round + 1;
-                    next.push(h);
+    }
+    // The region is the set of cells with a stage, built a word at a time.
+    region.set_nonzero(stages);
+    deepest as usize
+}
+
+fn reach_with<const MOVES: usize>(
+    offsets: [isize; MOVES],
+    ctx: &Ctx,
+    target: &Planes,
+    stages: &mut [u32],
+) -> u32 {
+    let plane = ctx.layout.plane_bits as u32;
+    let targets: Vec<u32> = target.ones().collect();
+    let mut queue: Vec<u32> = Vec::with_capacity(ctx.layout.plane_bits);
+    let mut deepest = 0;
+    for world in 0..ctx.layout.num_worlds as u32 {
+        queue.clear();
+        queue.extend(targets.iter().filter(|&&g| g / plane == world));
+        for &g in &queue {
+            stages[g as usize] = 1;
+        }
+        let mut head = 0;
+        while head < queue.len() {
+            let g = queue[head];
+            head += 1;
+            let next = stages[g as usize] + 1;
+            for o in offsets {
+                let h = neighbour(g, o) as usize;
+                if stages[h] == 0 {
+                    stages[h] = next;
+                    queue.push(h as u32);
                 }
             }
         }
-        std::mem::swap(&mut frontier, &mut next);
+        if let Some(&last) = queue.last() {
+            deepest = deepest.max(stages[last as usize]);
+        }
     }
-    round as usize
+    deepest
 }

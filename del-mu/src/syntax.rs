@@ -174,19 +174,36 @@ impl MuFormula {
     /// The number of nodes.
     #[must_use]
     pub fn size(&self) -> usize {
-        1 + self.children().iter().map(|c| c.size()).sum::<usize>()
+        let mut stack = vec![self];
+        let mut count = 0;
+        while let Some(f) = stack.pop() {
+            count += 1;
+            stack.extend(f.children());
+        }
+        count
     }
 
-    /// The nesting depth (an atom has depth 1).
+    /// The nesting depth (an atom has depth 1), computed without recursion so that any
+    /// formula can be measured before it is rejected.
     #[must_use]
     pub fn depth(&self) -> usize {
-        1 + self.children().iter().map(|c| c.depth()).max().unwrap_or(0)
+        let mut stack = vec![(self, 1)];
+        let mut deepest = 0;
+        while let Some((f, d)) = stack.pop() {
+            deepest = deepest.max(d);
+            stack.extend(f.children().into_iter().map(|c| (c, d + 1)));
+        }
+        deepest
     }
 
-    /// The variables that occur free, sorted and without repetition.
+    /// The variables that occur free, sorted and without repetition (none for a formula
+    /// deeper than [`MAX_DEPTH`], which [`check`](Self::check) rejects).
     #[must_use]
     pub fn free_vars(&self) -> Vec<String> {
         let mut out = Vec::new();
+        if self.depth() > MAX_DEPTH {
+            return out;
+        }
         collect_free(self, &mut Vec::new(), &mut out);
         out.sort();
         out.dedup();
@@ -435,6 +452,16 @@ mod tests {
             negated.check().unwrap_err().kind(),
             &MuErrorKind::NegatedVariable
         );
+        let mut deep = F::var("Y");
+        for _ in 0..100_000 {
+            deep = F::diamond(deep);
+        }
+        assert_eq!(deep.depth(), 100_001);
+        assert_eq!(deep.check().unwrap_err().kind(), &MuErrorKind::TooDeep);
+        // Dropping a Box chain recurses; unwind it by hand.
+        while let F::Diamond(inner) = deep {
+            deep = *inner;
+        }
         let closed_under_not = F::mu("Z", F::or(F::var("Z"), F::not(F::nu("Y", F::var("Y")))));
         assert!(closed_under_not.check().is_ok());
         assert_eq!(
