@@ -51,3 +51,17 @@ impl GroundTask {
         self.actions.iter().position(|a| a.name() == name)
     }
 }
+
+impl From<crate::epddl::ground::Grounding> for GroundTask {
+    fn from(grounding: crate::epddl::ground::Grounding) -> Self {
+        Self {
+            domain: grounding.domain,
+            problem: grounding.problem,
+            vocab: grounding.vocab,
+            actions: grounding.actions,
+            initial: grounding.initial,
+            goal: grounding.goal,
+            update: UpdateConfig::new(),
+        }
+    }
+}

@@ -7,7 +7,7 @@
 
 use crate::ground_task::GroundTask;
 use crate::policy::Policy;
-use crate::search::{goal_holds, step, SearchError, Semantics, StepResult};
+use crate::search::{goal_holds, step, unfounded_goal, SearchError, Semantics, StepResult, Unfounded};
 use del_core::{AgentId, KripkeModel, WorldId};
 use serde::Serialize;
 
@@ -123,48 +123,10 @@ impl Replay<'_> {
                 )))
             }
             StepResult::Unfounded(unfounded) => {
-                let name = |a: &AgentId| self.task.vocab.agent_name(*a).to_owned();
-                let worlds: Vec<String> = unfounded
-                    .worlds
-                    .iter()
-                    .map(|&w| model.world_name(w).into_owned())
-                    .collect();
-                for agent in &unfounded.vacuous {
-                    self.vacuous.push(VacuousStep {
-                        step: number,
-                        action: action_name.to_owned(),
-                        agent: name(agent),
-                        worlds: worlds.clone(),
-                    });
-                }
-                for agent in &unfounded.false_belief {
-                    self.false_beliefs.push(VacuousStep {
-                        step: number,
-                        action: action_name.to_owned(),
-                        agent: name(agent),
-                        worlds: worlds.clone(),
-                    });
-                }
-                if self.semantics == Semantics::Strict {
-                    let mut why = Vec::new();
-                    if !unfounded.vacuous.is_empty() {
-                        let who: Vec<String> = unfounded.vacuous.iter().map(name).collect();
-                        why.push(format!(
-                            "{} consider(s) no world possible (vacuous knowledge)",
-                            who.join(", ")
-                        ));
-                    }
-                    if !unfounded.false_belief.is_empty() {
-                        let who: Vec<String> = unfounded.false_belief.iter().map(name).collect();
-                        why.push(format!(
-                            "{} do(es) not consider the actual world possible (false belief)",
-                            who.join(", ")
-                        ));
-                    }
+                if let Some(reason) = self.record(model, number, action_name, &unfounded) {
                     return Ok(Next::Invalid(format!(
-                        "step {number}: the precondition of {action_name} holds at {} only on unfounded knowledge: {}",
+                        "step {number}: the precondition of {action_name} holds at {} only on unfounded knowledge: {reason}",
                         names(model, &unfounded.worlds),
-                        why.join("; ")
                     )));
                 }
                 model
@@ -182,8 +144,55 @@ impl Replay<'_> {
         Ok(Next::Applied(update.model, outcomes))
     }
 
-    fn goal(&self, model: &KripkeModel) -> Result<bool, ValidateError> {
-        Ok(goal_holds(model, &self.task.goal, self.semantics).map_err(SearchError::from)?)
+    /// Records unfounded knowledge at step `number` (the goal is step "goal" after the last
+    /// action); returns why it invalidates the plan in strict semantics, or `None` in lenient.
+    fn record(&mut self, model: &KripkeModel, number: usize, what: &str, unfounded: &Unfounded) -> Option<String> {
+        let name = |a: &AgentId| self.task.vocab.agent_name(*a).to_owned();
+        let worlds: Vec<String> = unfounded.worlds.iter().map(|&w| model.world_name(w).into_owned()).collect();
+        for (agents, list) in [(&unfounded.vacuous, &mut self.vacuous), (&unfounded.false_belief, &mut self.false_beliefs)] {
+            for agent in agents {
+                list.push(VacuousStep {
+                    step: number,
+                    action: what.to_owned(),
+                    agent: name(agent),
+                    worlds: worlds.clone(),
+                });
+            }
+        }
+        if self.semantics == Semantics::Lenient {
+            return None;
+        }
+        let mut why = Vec::new();
+        if !unfounded.vacuous.is_empty() {
+            let who: Vec<String> = unfounded.vacuous.iter().map(name).collect();
+            why.push(format!("{} consider(s) no world possible (vacuous knowledge)", who.join(", ")));
+        }
+        if !unfounded.false_belief.is_empty() {
+            let who: Vec<String> = unfounded.false_belief.iter().map(name).collect();
+            why.push(format!("{} know(s) something false there", who.join(", ")));
+        }
+        if why.is_empty() {
+            why.push("a nested knowledge modality is unfounded".to_owned());
+        }
+        Some(why.join("; "))
+    }
+
+    /// Checks the goal after `steps` steps: `None` if it holds, or why not.
+    fn goal(&mut self, model: &KripkeModel, steps: usize) -> Result<Option<String>, ValidateError> {
+        if let Some(unfounded) = unfounded_goal(model, &self.task.goal).map_err(SearchError::from)? {
+            if let Some(reason) = self.record(model, steps + 1, "goal", &unfounded) {
+                return Ok(Some(format!(
+                    "the goal holds after step {steps} only on unfounded knowledge at {}: {reason}",
+                    names(model, &unfounded.worlds)
+                )));
+            }
+            return Ok(None);
+        }
+        if goal_holds(model, &self.task.goal, self.semantics).map_err(SearchError::from)? {
+            Ok(None)
+        } else {
+            Ok(Some(format!("the goal does not hold after step {steps}")))
+        }
     }
 
     fn verdict(self, problem: Option<String>, checked: &str) -> Validation {
@@ -247,12 +256,8 @@ pub fn validate_sequence(
             }
         }
     }
-    if replay.goal(&model)? {
-        Ok(replay.verdict(None, "the goal holds after the last step"))
-    } else {
-        let reason = format!("the goal does not hold after step {}", steps.len());
-        Ok(replay.verdict(Some(reason), ""))
-    }
+    let problem = replay.goal(&model, steps.len())?;
+    Ok(replay.verdict(problem, "the goal holds after the last step"))
 }
 
 fn check_event(task: &GroundTask, action: &str, event: &str) -> Result<(), ValidateError> {
@@ -293,10 +298,8 @@ pub fn validate_policy(
     while let Some((node, model, depth)) = stack.pop() {
         let Some(node) = node else {
             leaves += 1;
-            if problem.is_none() && !replay.goal(&model)? {
-                problem = Some(format!(
-                    "the goal does not hold at leaf {leaves} (after {depth} steps)"
-                ));
+            if let Some(why) = replay.goal(&model, depth)? {
+                problem.get_or_insert(format!("leaf {leaves}: {why}"));
             }
             continue;
         };

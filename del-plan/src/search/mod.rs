@@ -20,7 +20,7 @@ mod best_first;
 mod bfs;
 pub mod space;
 
-pub use space::{goal_holds, step, Applied, StateSpace, StepResult, Unfounded};
+pub use space::{goal_holds, step, unfounded_goal, Applied, StateSpace, StepResult, Unfounded};
 
 use crate::ground_task::GroundTask;
 use crate::policy::Policy;

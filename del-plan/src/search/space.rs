@@ -133,6 +133,24 @@ fn blame(
     })
 }
 
+/// Whether `goal` holds at every designated world of `model` only through unfounded knowledge:
+/// in plain DEL but not strictly. Returns the worlds and agents to blame, or `None`.
+///
+/// # Errors
+///
+/// A goal that does not fit the vocabulary.
+pub fn unfounded_goal(model: &KripkeModel, goal: &Formula) -> Result<Option<Unfounded>, CheckError> {
+    if !model.satisfies(goal)? {
+        return Ok(None);
+    }
+    let mut failing = model.designated().clone();
+    failing.difference_with(&model.strict_extension(goal)?);
+    if failing.is_empty() {
+        return Ok(None);
+    }
+    Ok(Some(blame(model, &failing, &[goal])?))
+}
+
 /// Whether `goal` holds at every designated world of `model` under `semantics` (in strict
 /// semantics, on true knowledge).
 ///
