@@ -5,6 +5,13 @@
 //! source (the robot's own map, each sender) keeps its own layer; the fused view is the same
 //! rule applied across the layers, and a cell that one source reads occupied and another free is
 //! a *contradiction*, counted overall and per region, instead of silently resolved.
+//!
+//! The rule: a value's confidence is its distance from 50 (an unknown cell, −1, has none), and
+//! the fused value of a cell is the most confident value any layer holds; between two values
+//! equally far from 50 the more occupied one wins, since no further observation removes an
+//! obstacle. So free (0) and occupied (100) fuse to occupied, 40 and 10 to 10, and anything
+//! known beats unknown. This is the maximum of a total order on −1..=100, hence commutative,
+//! associative and idempotent, and it never loses a known cell.
 
 use fixedbitset::FixedBitSet;
 
@@ -35,7 +42,7 @@ fn confidence(value: i8) -> i16 {
     known * (2 * (v - 50).abs() + i16::from(value > 50) + 1)
 }
 
-/// The fusion of two cell values: the more confident one (see the module documentation).
+/// The fusion of two cell values: the more confident one (the rule of the module documentation).
 ///
 /// The key is injective, so this is the maximum of a total order: commutative, associative and
 /// idempotent, and a known value never yields to unknown.
@@ -62,15 +69,17 @@ pub fn fuse(a: &OccupancyGrid, b: &OccupancyGrid) -> Result<OccupancyGrid, Error
     OccupancyGrid::from_data(*a.geometry(), data)
 }
 
-/// The cells where a predicate holds of the values of two grids, a block of bits at a time.
-fn mask_where_pair(a: &[i8], b: &[i8], predicate: impl Fn(i8, i8) -> bool) -> FixedBitSet {
-    let bits = usize::BITS as usize;
-    let blocks = a.chunks(bits).zip(b.chunks(bits)).map(|(x, y)| {
-        x.iter().zip(y).enumerate().fold(0, |block, (k, (&u, &v))| {
-            block | (usize::from(predicate(u, v)) << k)
-        })
+/// A bit set from one bool per cell, packed a block of bits at a time.
+fn pack_bits(len: usize, bits: impl IntoIterator<Item = bool>) -> FixedBitSet {
+    let block_bits = usize::BITS as usize;
+    let mut bits = bits.into_iter();
+    let blocks = (0..len.div_ceil(block_bits)).map(|_| {
+        bits.by_ref()
+            .take(block_bits)
+            .enumerate()
+            .fold(0, |block, (k, bit)| block | (usize::from(bit) << k))
     });
-    FixedBitSet::with_capacity_and_blocks(a.len(), blocks)
+    FixedBitSet::with_capacity_and_blocks(len, blocks)
 }
 
 /// Cells some sources read occupied and others free.
@@ -148,24 +157,13 @@ struct Layer {
 impl Layer {
     fn new(grid: OccupancyGrid, thresholds: &Thresholds) -> Layer {
         let (free, occupied) = (thresholds.free_value(), thresholds.occupied_value());
+        let cells = grid.data().len();
         Layer {
-            free: mask_where(grid.data(), |v| (0..=free).contains(&v)),
-            occupied: mask_where(grid.data(), |v| v >= occupied),
+            free: pack_bits(cells, grid.data().iter().map(|v| (0..=free).contains(v))),
+            occupied: pack_bits(cells, grid.data().iter().map(|&v| v >= occupied)),
             grid,
         }
     }
-}
-
-/// The cells whose value satisfies a predicate, built a block of bits at a time.
-fn mask_where(values: &[i8], predicate: impl Fn(i8) -> bool) -> FixedBitSet {
-    let bits = usize::BITS as usize;
-    let blocks = values.chunks(bits).map(|chunk| {
-        chunk
-            .iter()
-            .enumerate()
-            .fold(0, |block, (k, &v)| block | (usize::from(predicate(v)) << k))
-    });
-    FixedBitSet::with_capacity_and_blocks(values.len(), blocks)
 }
 
 impl KnowledgeMap {
@@ -343,8 +341,13 @@ impl KnowledgeMap {
     /// Install a source's new layer and the new fused view, and report what changed.
     fn install(&mut self, source: SourceId, layer: Vec<i8>, fused: Vec<i8>) -> FusionReport {
         let before = self.fused.data();
-        let newly_known =
-            mask_where_pair(before, &fused, |old, new| old == UNKNOWN && new != UNKNOWN);
+        let newly_known = pack_bits(
+            fused.len(),
+            before
+                .iter()
+                .zip(&fused)
+                .map(|(&old, &new)| old == UNKNOWN && new != UNKNOWN),
+        );
         let changed = before.iter().zip(&fused).filter(|(a, b)| a != b).count();
         // Fused values are values of valid grids, so they need no second validation.
         let layer = OccupancyGrid::from_valid_data(self.geometry, layer);
