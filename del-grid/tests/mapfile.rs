@@ -252,19 +252,23 @@ fn a_failed_save_leaves_the_good_map_in_place() {
         "{error:?}"
     );
 
-    // The YAML's temporary file cannot be created (a directory stands in its place): the save
-    // fails after the image's temporary was written, and neither target may have changed.
+    // The new image cannot replace its target (a directory stands there): the save fails after
+    // both temporaries were written, and the YAML, which would have named the new image, must
+    // not have changed.
     let other = OccupancyGrid::from_data(geometry(2, 1), vec![100, 0]).unwrap();
-    let temp = dir
-        .path()
-        .join(format!(".map.yaml.tmp{}", std::process::id()));
-    fs::create_dir(&temp).unwrap();
-    let error = save_map(&other, &path, &SaveOptions::default()).unwrap_err();
+    let png_target = dir.path().join("map.png");
+    fs::create_dir(&png_target).unwrap();
+    fs::write(png_target.join("keep"), b"x").unwrap();
+    let png = SaveOptions {
+        format: ImageFormat::Png,
+        ..SaveOptions::default()
+    };
+    let error = save_map(&other, &path, &png).unwrap_err();
     assert!(
-        matches!(error.kind(), ErrorKind::Io { path: p, .. } if p == &path),
+        matches!(error.kind(), ErrorKind::Io { path: p, .. } if p == &png_target),
         "{error:?}"
     );
-    fs::remove_dir(&temp).unwrap();
+    fs::remove_dir_all(&png_target).unwrap();
 
     assert_eq!(fs::read(&path).unwrap(), yaml_before);
     assert_eq!(fs::read(dir.path().join("map.pgm")).unwrap(), pgm_before);

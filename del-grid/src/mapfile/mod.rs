@@ -15,10 +15,15 @@
 //!   grid with unknown cells cannot be written to one in this mode
 //!   ([`ErrorKind::Unrepresentable`]) rather than be written wrong. With thresholds 0 and 1 every
 //!   value 0..=100 round-trips exactly.
-//! - In trinary and scale mode a pixel that is not fully opaque reads as unknown, as in
-//!   map_server.
 //! - **raw**: the pixel is the value, 255 is unknown; `negate` does not apply. Other pixels
 //!   (101..=254) are refused, where map_server would quietly read them as unknown.
+//!
+//! In trinary and scale mode a pixel that is not fully opaque reads as unknown, as in
+//! map_server.
+//!
+//! Round trips (writing a grid and reading it back) are exact: in raw mode for every grid; in
+//! trinary mode for grids of −1, 0 and 100, and for any grid up to its reading (every cell reads
+//! free, occupied or unknown as before); in scale mode with thresholds 0 and 1.
 //!
 //! Files are written to a temporary file beside the target and renamed over it, so a failed
 //! write never leaves a broken file where a good one was.
@@ -300,13 +305,17 @@ pub fn write_atomically(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), Erro
     })
 }
 
+static TEMPORARY_SERIAL: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
 fn write_temporary(target: &Path, bytes: &[u8]) -> Result<PathBuf, Error> {
     let name = target
         .file_name()
         .ok_or_else(|| Error::out_of_range("path", target.display(), "a file path"))?;
     let mut temp_name = std::ffi::OsString::from(".");
     temp_name.push(name);
-    temp_name.push(format!(".tmp{}", std::process::id()));
+    // The process id and a counter keep concurrent writers of one target apart.
+    let serial = TEMPORARY_SERIAL.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    temp_name.push(format!(".tmp{}-{serial}", std::process::id()));
     let temp = target.with_file_name(temp_name);
     let result = fs::File::create(&temp).and_then(|mut file| {
         file.write_all(bytes)?;
