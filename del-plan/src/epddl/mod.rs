@@ -1,4 +1,16 @@
-//! The EPDDL front end: source map, lexer, parser, AST, diagnostics and type checker.
+//! The EPDDL front end: source map, lexer, parser, AST, diagnostics, type checker and
+//! grounder.
+//!
+//! - [`lexer`] and the parser ([`parse_domain`], [`parse_problem`], [`parse_library`],
+//!   [`parse_file`]) build the [`ast`]; the parser recovers at the next top-level section, so
+//!   one run reports one error per broken section.
+//! - [`check_task`] type-checks a domain with its problem and libraries; [`load_task`] does
+//!   parsing, library resolution (built-in `basic` and `intermediate`, see
+//!   [`crate::library`]) and checking in one call.
+//! - [`ground::ground`] turns a checked task into `del-core` models.
+//!
+//! Every problem is a [`Diagnostic`] with a [`DiagnosticKind`], a position and the enclosing
+//! declaration; [`Diagnostic::display`] prints `file:line:col: error: message (in event e)`.
 //!
 //! EPDDL is the language of the 2026 international epistemic planning competition. The typical
 //! use is:
