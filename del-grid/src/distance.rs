@@ -12,6 +12,8 @@
 //! obstacle still gets its exact distance (its nearest obstacle is at most the bound away along
 //! the column, so its parabola is kept); cells beyond it are reported as far.
 
+use std::ops::Range;
+
 /// A column step count: a small unsigned integer whose maximum means "no obstacle within the
 /// bound in this column". Bounded transforms with a small bound count in bytes, which quarters
 /// the memory the column sweeps move.
@@ -124,48 +126,114 @@ impl LowerEnvelope {
         !self.apexes.is_empty()
     }
 
-    /// Call `visit(x, squared distance)` for each `x` of `0..width`, ascending.
-    pub(crate) fn evaluate(&self, width: usize, visit: impl FnMut(usize, u64)) {
-        self.evaluate_near(width, usize::MAX, visit);
+    /// The cells of `0..width` on which parabola `k` is the lowest: `(boundaries[k],
+    /// boundaries[k + 1]]` in whole cells (a tie at a boundary gives the same value either way).
+    fn lowest_span(&self, k: usize, width: usize) -> Range<usize> {
+        let after = |boundary: f64| (floor(boundary) + 1).clamp(0, width as i64) as usize;
+        let from = if k == 0 { 0 } else { after(self.boundaries[k]) };
+        let to = if k + 1 == self.apexes.len() {
+            width
+        } else {
+            after(self.boundaries[k + 1])
+        };
+        from..to.max(from)
     }
 
-    /// Call `visit(x, squared distance)`, ascending, for each `x` of `0..width` that lies within
-    /// `reach` of the apex of the parabola that is lowest at `x`. A cell further from that apex
-    /// is further than `reach` from every obstacle, and is skipped.
-    pub(crate) fn evaluate_near(
-        &self,
-        width: usize,
-        reach: usize,
-        mut visit: impl FnMut(usize, u64),
-    ) {
-        let last = self.apexes.len() - 1;
+    /// Call `visit(x, squared distance)` for each `x` of `0..width`, ascending.
+    pub(crate) fn evaluate(&self, width: usize, mut visit: impl FnMut(usize, u64)) {
         for (k, &(v, fv)) in self.apexes.iter().enumerate() {
-            // Parabola k is lowest on (boundaries[k], boundaries[k + 1]]; a tie at a boundary
-            // gives the same value either way.
-            let lowest_from = if k == 0 {
-                0
-            } else {
-                (self.boundaries[k].floor() + 1.0).max(0.0) as usize
-            };
-            let lowest_to = if k == last {
-                width
-            } else {
-                ((self.boundaries[k + 1].floor() + 1.0).max(0.0) as usize).min(width)
-            };
-            let apex = v as usize;
-            let from = lowest_from.max(apex.saturating_sub(reach));
-            let to = lowest_to.min(apex.saturating_add(reach).saturating_add(1));
-            for x in from..to {
+            for x in self.lowest_span(k, width) {
                 let dx = x as i64 - v;
                 visit(x, (dx * dx + fv) as u64);
             }
         }
     }
+
+    /// Call `visit(run)`, ascending, for the maximal runs of cells of `0..width` whose squared
+    /// distance is at most `limit`. On the span where parabola `k` is lowest, those cells are
+    /// the ones within `√(limit − f(v))` of its apex, so no cell is evaluated one by one; runs of
+    /// neighbouring parabolas that touch are joined before they are visited.
+    pub(crate) fn runs_within(
+        &self,
+        width: usize,
+        limit: u64,
+        mut visit: impl FnMut(Range<usize>),
+    ) {
+        let mut pending: Option<Range<usize>> = None;
+        for (k, &(v, fv)) in self.apexes.iter().enumerate() {
+            let Some(room) = limit.checked_sub(fv as u64) else {
+                continue;
+            };
+            let half = isqrt(room) as i64;
+            let span = self.lowest_span(k, width);
+            let from = (v - half).max(span.start as i64) as usize;
+            let to = ((v + half + 1).max(0) as usize).min(span.end);
+            if from >= to {
+                continue;
+            }
+            pending = match pending {
+                Some(run) if run.end == from => Some(run.start..to),
+                Some(run) => {
+                    visit(run);
+                    Some(from..to)
+                }
+                None => Some(from..to),
+            };
+        }
+        if let Some(run) = pending {
+            visit(run);
+        }
+    }
+}
+
+/// `⌊b⌋` without a call into libm (finite `b` of moderate size, or ±∞ clamped).
+fn floor(b: f64) -> i64 {
+    let truncated = b as i64;
+    if (truncated as f64) > b {
+        truncated.saturating_sub(1)
+    } else {
+        truncated
+    }
+}
+
+/// `⌊√n⌋`, exactly.
+fn isqrt(n: u64) -> u64 {
+    let mut root = (n as f64).sqrt() as u64;
+    while root.checked_mul(root).is_none_or(|square| square > n) {
+        root -= 1;
+    }
+    while (root + 1)
+        .checked_mul(root + 1)
+        .is_some_and(|square| square <= n)
+    {
+        root += 1;
+    }
+    root
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn integer_floor_and_square_root() {
+        assert_eq!(
+            (
+                floor(2.5),
+                floor(-2.5),
+                floor(-3.0),
+                floor(f64::NEG_INFINITY)
+            ),
+            (2, -3, -3, i64::MIN)
+        );
+        for n in [0, 1, 2, 3, 4, 48, 49, 50, u64::MAX, (1 << 52) + 1] {
+            let r = isqrt(n);
+            assert!(
+                r * r <= n && (r + 1).checked_mul(r + 1).is_none_or(|s| s > n),
+                "{n}"
+            );
+        }
+    }
 
     #[test]
     fn columns_saturate_past_the_bound() {
@@ -184,8 +252,14 @@ mod tests {
         let mut values = Vec::new();
         envelope.evaluate(5, |x, d| values.push((x, d)));
         assert_eq!(values, vec![(0, 0), (1, 1), (2, 4), (3, 2), (4, 1)]);
-        let mut near = Vec::new();
-        envelope.evaluate_near(5, 1, |x, d| near.push((x, d)));
-        assert_eq!(near, vec![(0, 0), (1, 1), (3, 2), (4, 1)]);
+        let mut runs = Vec::new();
+        envelope.runs_within(5, 2, |run| runs.push(run));
+        assert_eq!(runs, vec![0..2, 3..5]);
+        runs.clear();
+        envelope.runs_within(5, 4, |run| runs.push(run));
+        assert_eq!(runs, vec![0..5], "touching runs are joined");
+        runs.clear();
+        envelope.runs_within(5, 0, |run| runs.push(run));
+        assert_eq!(runs, vec![0..1]);
     }
 }

@@ -68,6 +68,8 @@ const RESOLUTION_RELATIVE_TOLERANCE: f64 = 4.0 * f32::EPSILON as f64;
 /// Tolerance on the origin, as a fraction of a cell: far below anything that moves a cell centre
 /// across a boundary.
 const ORIGIN_CELL_TOLERANCE: f64 = 1e-3;
+/// The longest side of a grid, in cells.
+const MAX_SIDE: usize = 1 << 24;
 /// Tolerance on the origin's yaw, radians.
 const YAW_TOLERANCE: f64 = 1e-6;
 
@@ -75,8 +77,10 @@ impl GridGeometry {
     /// A geometry with the given origin, resolution (metres per cell) and size in cells.
     ///
     /// # Errors
-    /// The resolution must be finite and positive, the origin finite, and `width * height` must
-    /// be at least one cell and fit in memory indices; otherwise the error names the field.
+    /// The resolution must be finite and positive, the origin finite, each side between 1 and
+    /// 2^24 cells, and `width * height` at most 2^32 − 1 cells; otherwise the error names the
+    /// field. (The side limit keeps every squared distance in cells exact in integer and
+    /// floating-point arithmetic; at 5 cm it is 838 km.)
     pub fn new(
         origin: Pose2,
         resolution: f64,
@@ -99,11 +103,11 @@ impl GridGeometry {
                 return Err(Error::out_of_range(field, value, "finite"));
             }
         }
-        if width == 0 {
-            return Err(Error::out_of_range("width", width, ">= 1"));
+        if !(1..=MAX_SIDE).contains(&width) {
+            return Err(Error::out_of_range("width", width, "1..=2^24"));
         }
-        if height == 0 {
-            return Err(Error::out_of_range("height", height, ">= 1"));
+        if !(1..=MAX_SIDE).contains(&height) {
+            return Err(Error::out_of_range("height", height, "1..=2^24"));
         }
         if width
             .checked_mul(height)

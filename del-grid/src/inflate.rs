@@ -121,8 +121,8 @@ pub(crate) fn squared_radius_cells(radius: f64, resolution: f64) -> Result<f64, 
 }
 
 /// The cells within `radius` metres of an obstacle, by the transform bounded at that radius:
-/// only parabolas whose apex lies within the radius are built, and each row is evaluated only
-/// where they can reach.
+/// only parabolas whose apex lies within the radius are built, and on the span where a parabola
+/// is lowest the cells within the radius form one run, which is set in the mask a word at a time.
 pub(crate) fn within_radius(
     geometry: GridGeometry,
     radius: f64,
@@ -133,10 +133,8 @@ pub(crate) fn within_radius(
     let limit = limit.floor().min(u64::MAX as f64) as u64;
     let bound = ((limit as f64).sqrt().floor() as u64).min(u64::from(u32::MAX - 1)) as u32;
     let mask = match u8::try_from(bound) {
-        Ok(small) if small < u8::MAX => {
-            mask_within(geometry, small, bound as usize, limit, is_obstacle)
-        }
-        _ => mask_within(geometry, bound, bound as usize, limit, is_obstacle),
+        Ok(small) if small < u8::MAX => mask_within(geometry, small, limit, is_obstacle),
+        _ => mask_within(geometry, bound, limit, is_obstacle),
     };
     Region::from_mask(geometry, mask)
 }
@@ -145,7 +143,6 @@ pub(crate) fn within_radius(
 fn mask_within<S: StepCount>(
     geometry: GridGeometry,
     bound: S,
-    reach: usize,
     limit: u64,
     is_obstacle: impl Fn(usize) -> bool,
 ) -> FixedBitSet {
@@ -155,10 +152,9 @@ fn mask_within<S: StepCount>(
     let mut envelope = LowerEnvelope::default();
     for (y, row) in steps.chunks_exact(width).enumerate() {
         if envelope.build(row) {
-            envelope.evaluate_near(width, reach, |x, d| {
-                if d <= limit {
-                    mask.insert(y * width + x);
-                }
+            let start = y * width;
+            envelope.runs_within(width, limit, |run| {
+                mask.insert_range(start + run.start..start + run.end);
             });
         }
     }
