@@ -201,9 +201,13 @@ fn bfs(p: &Prepared) -> Vec<Vec<u32>> {
         .collect()
 }
 
-/// The medians of `runs` timings of `a` and of `b`, taken alternately so that both see the
-/// same machine load.
-fn paired_medians(mut a: impl FnMut(), mut b: impl FnMut(), runs: usize) -> (Duration, Duration) {
+/// The (median, minimum) of `runs` timings of `a` and of `b`, taken alternately so that both
+/// see the same machine load. The minimum is the least disturbed by other processes.
+fn paired_timings(
+    mut a: impl FnMut(),
+    mut b: impl FnMut(),
+    runs: usize,
+) -> ((Duration, Duration), (Duration, Duration)) {
     let time = |f: &mut dyn FnMut()| {
         let t = Instant::now();
         f();
@@ -213,7 +217,7 @@ fn paired_medians(mut a: impl FnMut(), mut b: impl FnMut(), runs: usize) -> (Dur
         (0..runs).map(|_| (time(&mut a), time(&mut b))).unzip();
     ta.sort();
     tb.sort();
-    (ta[runs / 2], tb[runs / 2])
+    ((ta[runs / 2], ta[0]), (tb[runs / 2], tb[0]))
 }
 
 fn main() {
@@ -264,7 +268,7 @@ fn main() {
         group.bench_function("bfs_baseline", |b| b.iter(|| black_box(bfs(&prepared))));
         group.finish();
 
-        let (fast_time, bfs_time) = paired_medians(
+        let (fast_time, bfs_time) = paired_timings(
             || drop(black_box(evaluator.evaluate(&formula, &d).unwrap())),
             || drop(black_box(bfs(&prepared))),
             51,
@@ -287,24 +291,29 @@ fn main() {
     }
     criterion.final_summary();
 
-    println!("\nmu_reach on {WIDTH} x {HEIGHT} x 3 worlds (same run):");
+    println!("\nmu_reach on {WIDTH} x {HEIGHT} x 3 worlds (same run; median / minimum of 51 paired runs):");
     println!(
-        "{:<12} {:>6} {:>8} {:>10} {:>10} {:>12} {:>9} {:>11}",
-        "floor", "iters", "cells_w0", "fast", "bfs", "reference", "fast/bfs", "ref/fast"
+        "{:<12} {:>6} {:>8} {:>17} {:>17} {:>10} {:>11} {:>10}",
+        "floor", "iters", "cells_w0", "fast ms", "bfs ms", "reference", "fast/bfs", "ref/fast"
     );
-    for (name, iterations, cells, fast, bfs, reference) in summary {
-        let ratio_bfs = fast.as_secs_f64() / bfs.as_secs_f64();
+    for (name, iterations, cells, (fast_med, fast_min), (bfs_med, bfs_min), reference) in summary {
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
         let (ref_text, ratio_ref) = match reference {
             Some(r) => (
                 format!("{:.2} s", r.as_secs_f64()),
-                format!("{:.0}x", r.as_secs_f64() / fast.as_secs_f64()),
+                format!("{:.0}x", r.as_secs_f64() / fast_med.as_secs_f64()),
             ),
             None => ("skipped".to_owned(), "-".to_owned()),
         };
         println!(
-            "{name:<12} {iterations:>6} {cells:>8} {:>8.3}ms {:>8.3}ms {ref_text:>12} {ratio_bfs:>9.2} {ratio_ref:>11}",
-            fast.as_secs_f64() * 1e3,
-            bfs.as_secs_f64() * 1e3,
+            "{name:<12} {iterations:>6} {cells:>8} {:>8.3} / {:>6.3} {:>8.3} / {:>6.3} {ref_text:>10} {:>5.2} / {:>4.2} {ratio_ref:>10}",
+            ms(fast_med),
+            ms(fast_min),
+            ms(bfs_med),
+            ms(bfs_min),
+            ms(fast_med) / ms(bfs_med),
+            ms(fast_min) / ms(bfs_min),
         );
     }
+    println!("(ref/fast divides the single reference run by the fast median)");
 }

@@ -155,8 +155,9 @@ struct Ctx {
     layout: Layout,
     interior: Rc<Planes>,
     offsets: Vec<isize>,
-    /// Interior cells with no grid neighbour, where □ holds vacuously.
-    square_vacuous: Planes,
+    /// Interior cells with no grid neighbour, where □ holds vacuously (none unless the grid
+    /// has a single cell).
+    square_vacuous: Option<Planes>,
     relations: Vec<WorldRelation>,
 }
 
@@ -169,12 +170,7 @@ impl Ctx {
     ) -> Self {
         let offsets = layout.offsets(connectivity);
         // Every cell of a grid of two or more cells has a neighbour in both connectivities.
-        let mut square_vacuous = Planes::empty(&layout);
-        if layout.width * layout.height == 1 {
-            for w in 0..layout.num_worlds {
-                square_vacuous.insert(layout.index(w, 0, 0));
-            }
-        }
+        let square_vacuous = (layout.width * layout.height == 1).then(|| interior.as_ref().clone());
         Self {
             layout,
             interior,
@@ -422,6 +418,15 @@ impl<'ir> Solver<'ir> {
     /// One propagation pass: each node turns its operands' new cells into its own. On the
     /// first pass every leaf hands over its whole current value.
     fn pass(&mut self, live: &[(usize, Vec<u32>)], first: bool, arena: &mut [Planes], ctx: &Ctx) {
+        // Values are allocated on the first pass, so that a body solved by the reachability
+        // kernel never pays for them.
+        if self.values.is_empty() {
+            self.values = self
+                .nodes
+                .iter()
+                .map(|_| Planes::empty(&ctx.layout))
+                .collect();
+        }
         for i in 0..self.nodes.len() {
             let mut out = std::mem::take(&mut self.deltas[i]);
             out.clear();
@@ -481,8 +486,8 @@ impl<'ir> Solver<'ir> {
                     }
                 }
                 Node::Square(a) => {
-                    if first {
-                        for g in ctx.square_vacuous.ones() {
+                    if let (true, Some(vacuous)) = (first, &ctx.square_vacuous) {
+                        for g in vacuous.ones() {
                             push(g, &mut out);
                         }
                     }
@@ -546,37 +551,28 @@ impl<'ir> Solver<'ir> {
     }
 }
 
-/// A stage-array entry for a cell the route may not enter (outside S, or the border).
-const BLOCKED: u32 = u32::MAX;
-
 /// μZ. (T ∨ (S ∧ ◇Z)) by frontier propagation over padded arrays: stage 1 is T, stage k + 1
 /// the cells of S not yet reached next to a cell of stage k. Worlds do not interact through ◇,
 /// so each world is solved on its own (its arrays stay in cache), with one flat queue in which
-/// the cells of each stage follow those of the stage before. The stage array starts with
-/// [`BLOCKED`] outside S, so a move is admitted by one comparison. Returns the iteration count,
-/// the largest stage over all worlds.
+/// the cells of each stage follow those of the stage before. `stages` starts zeroed; only
+/// the cells reached are ever written, so the pages of unreachable parts of the floor are
+/// never touched. Returns the iteration count, the largest stage over all worlds.
 fn reach(
     ctx: &Ctx,
     target: &Planes,
     safe: &Option<Rc<Planes>>,
     region: &mut Planes,
-    stages: &mut Vec<u32>,
+    stages: &mut [u32],
 ) -> usize {
     let safe: &Planes = safe.as_deref().unwrap_or(&ctx.interior);
-    *stages = safe.to_values(0, BLOCKED);
     // A fixed number of moves lets the compiler unroll the innermost loop.
     let deepest = match ctx.offsets[..] {
-        [a, b, c, d] => reach_with([a, b, c, d], ctx, target, stages),
-        [a, b, c, d, e, f, g, h] => reach_with([a, b, c, d, e, f, g, h], ctx, target, stages),
+        [a, b, c, d] => reach_with([a, b, c, d], ctx, target, safe, region, stages),
+        [a, b, c, d, e, f, g, h] => {
+            reach_with([a, b, c, d, e, f, g, h], ctx, target, safe, region, stages)
+        }
         _ => unreachable!("connectivity has four or eight moves"),
     };
-    for s in stages.iter_mut() {
-        if *s == BLOCKED {
-            *s = 0;
-        }
-    }
-    // The region is the set of cells with a stage, built a word at a time.
-    region.set_nonzero(stages);
     deepest as usize
 }
 
@@ -584,17 +580,20 @@ fn reach_with<const MOVES: usize>(
     offsets: [isize; MOVES],
     ctx: &Ctx,
     target: &Planes,
+    safe: &Planes,
+    region: &mut Planes,
     stages: &mut [u32],
 ) -> u32 {
     let plane = ctx.layout.plane_bits as u32;
     let targets: Vec<u32> = target.ones().collect();
-    let mut queue: Vec<u32> = Vec::with_capacity(ctx.layout.plane_bits);
+    let mut queue: Vec<u32> = Vec::new();
     let mut deepest = 0;
     for world in 0..ctx.layout.num_worlds as u32 {
         queue.clear();
         queue.extend(targets.iter().filter(|&&g| g / plane == world));
         for &g in &queue {
             stages[g as usize] = 1;
+            region.insert(g);
         }
         let mut head = 0;
         while head < queue.len() {
@@ -602,10 +601,12 @@ fn reach_with<const MOVES: usize>(
             head += 1;
             let next = stages[g as usize] + 1;
             for o in offsets {
-                let h = neighbour(g, o) as usize;
-                if stages[h] == 0 {
-                    stages[h] = next;
-                    queue.push(h as u32);
+                let h = neighbour(g, o);
+                // The border of `safe` is zero, so no move leaves the grid.
+                if stages[h as usize] == 0 && safe.contains(h) {
+                    stages[h as usize] = next;
+                    region.insert(h);
+                    queue.push(h);
                 }
             }
         }

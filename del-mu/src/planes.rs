@@ -127,26 +127,6 @@ impl Planes {
         Self::replicated(layout, &plane, |w| bits[w])
     }
 
-    /// One value per bit: `one` where the bit is set, `zero` where it is not.
-    pub fn to_values(&self, one: u32, zero: u32) -> Vec<u32> {
-        let mut out = Vec::with_capacity(self.words.len() * 64);
-        for &word in &self.words {
-            out.extend((0..64).map(|bit| if word >> bit & 1 == 1 { one } else { zero }));
-        }
-        out
-    }
-
-    /// Sets exactly the bits `g` with `values[g] != 0`, 64 at a time (`values` has one entry
-    /// per bit).
-    pub fn set_nonzero(&mut self, values: &[u32]) {
-        for (word, chunk) in self.words.iter_mut().zip(values.chunks_exact(64)) {
-            *word = chunk
-                .iter()
-                .enumerate()
-                .fold(0u64, |acc, (bit, &v)| acc | u64::from(v != 0) << bit);
-        }
-    }
-
     /// In-place union.
     pub fn union_with(&mut self, other: &Planes) {
         for (a, b) in self.words.iter_mut().zip(&other.words) {
