@@ -1,6 +1,7 @@
 //! Benchmarks of del-grid on a 310 × 510 floor grid, each group against a single-pass baseline.
 //!
-//! Groups: inflation (0.35 m, by the exact distance transform), fusion of two maps into a
+//! Groups: inflation (0.35 m, by the exact distance transform bounded at the radius, and the
+//! full unbounded transform for comparison), fusion of two maps into a
 //! knowledge map, integration of a 360-beam scan, and the reading of a bay's corridor. Each
 //! group also times one pass over the grid that counts occupied cells, and after the criterion
 //! run the ratios to that baseline are printed (timed again here, the median of a few runs, so
@@ -10,7 +11,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{BatchSize, Criterion};
-use del_grid::inflate::inflate;
+use del_grid::inflate::{inflate, DistanceField};
 use del_grid::scan::{integrate_scan_with, LaserScan, ScanCache};
 use del_grid::{
     GridGeometry, KnowledgeMap, LogOddsConfig, LogOddsGrid, OccupancyGrid, Pose2, Region,
@@ -110,6 +111,9 @@ fn benchmarks(c: &mut Criterion) {
     group.bench_function("inflate 0.35 m", |b| {
         b.iter(|| inflate(black_box(&map), &thresholds, 0.35).expect("valid radius"))
     });
+    group.bench_function("full distance field", |b| {
+        b.iter(|| DistanceField::of_occupied(black_box(&map), &thresholds))
+    });
     group.finish();
 
     let mut group = c.benchmark_group("grid/fusion");
@@ -177,6 +181,7 @@ fn report_ratios() {
     let runs = 31;
     let baseline = median_seconds(runs, || count_occupied(&map));
     let inflation = median_seconds(runs, || inflate(&map, &thresholds, 0.35));
+    let field = median_seconds(runs, || DistanceField::of_occupied(&map, &thresholds));
     let fusion = {
         let mut times: Vec<f64> = (0..runs)
             .map(|_| {
@@ -203,6 +208,7 @@ fn report_ratios() {
     );
     for (name, seconds) in [
         ("inflate 0.35 m", inflation),
+        ("full distance field", field),
         ("merge a second map", fusion),
         ("integrate 360 beams", scanning),
         ("read the corridor", reading),
