@@ -251,7 +251,7 @@ impl KripkeModel {
         model.num_worlds().hash(&mut hasher);
         model.valuations.hash(&mut hasher);
         model.relations.hash(&mut hasher);
-        model.designated.as_bitset().as_slice().hash(&mut hasher);
+        model.designated.as_words().hash(&mut hasher);
         CanonicalState {
             hash: hasher.finish(),
             model,

@@ -14,6 +14,25 @@ use crate::update;
 use crate::wellformed::check_formula;
 use smallvec::SmallVec;
 
+/// Evaluates formulas already checked against a model's vocabulary, building the fast path's
+/// indexes once for all of them.
+pub(crate) struct Evaluator<'m> {
+    model: &'m KripkeModel,
+    words: Option<crate::small::WordIndex>,
+}
+
+impl Evaluator<'_> {
+    /// The extension of `formula`.
+    pub(crate) fn eval(&self, formula: &Formula) -> WorldSet {
+        match &self.words {
+            Some(index) => {
+                WorldSet::from_word(self.model.num_worlds(), index.eval(self.model, formula))
+            }
+            None => self.model.eval_general(formula),
+        }
+    }
+}
+
 impl KripkeModel {
     /// The extension of `formula`: the set of worlds where it holds.
     ///
@@ -82,13 +101,27 @@ impl KripkeModel {
 
     /// The extension of a formula already checked against the vocabulary.
     pub(crate) fn eval(&self, formula: &Formula) -> WorldSet {
+        self.evaluator().eval(formula)
+    }
+
+    /// An evaluator for several formulas over this model, sharing the per-model indexes of
+    /// the one-word fast path.
+    pub(crate) fn evaluator(&self) -> Evaluator<'_> {
+        Evaluator {
+            model: self,
+            words: (self.num_worlds() <= crate::small::MAX_WORLDS)
+                .then(|| crate::small::WordIndex::new(self)),
+        }
+    }
+
+    /// The extension of a formula already checked against the vocabulary, by the evaluator
+    /// for models of any size.
+    pub(crate) fn eval_general(&self, formula: &Formula) -> WorldSet {
         let n = self.num_worlds();
         match formula {
             Formula::True => WorldSet::full(n),
             Formula::False => WorldSet::empty(n),
-            Formula::Atom(p) => {
-                WorldSet::from_ids(n, self.worlds().filter(|&w| self.valuations.holds(w, *p)))
-            }
+            Formula::Atom(p) => WorldSet::from_fn(n, |w| self.valuations.holds(w, *p)),
             Formula::Not(f) => {
                 let mut s = self.eval(f);
                 s.complement();
@@ -175,11 +208,9 @@ impl KripkeModel {
 
     /// {w : R_a(w) ⊆ s}.
     pub(crate) fn box_of(&self, a: AgentId, s: &WorldSet) -> WorldSet {
-        WorldSet::from_ids(
-            self.num_worlds(),
-            self.worlds()
-                .filter(|&w| self.successors(a, w).iter().all(|&v| s.contains(v))),
-        )
+        WorldSet::from_fn(self.num_worlds(), |w| {
+            self.successors(a, w).iter().all(|&v| s.contains(v))
+        })
     }
 
     /// The worlds every member of `group` considers possible together at `w` (distributed

@@ -54,6 +54,7 @@ pub mod parse;
 pub mod puzzles;
 pub mod reference;
 mod sets;
+mod small;
 pub mod table;
 mod update;
 mod vocab;

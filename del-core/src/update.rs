@@ -4,6 +4,7 @@
 //! The updated model is generated from its designated worlds as it is built, the way
 //! planners use it: worlds no designated world reaches are never created.
 
+use crate::check::Evaluator;
 use crate::error::{EventError, EventErrorKind};
 use crate::event::{EventModel, Observability};
 use crate::ids::{AgentId, EventId, FrameId, WorldId};
@@ -187,15 +188,17 @@ impl KripkeModel {
         config: UpdateConfig,
     ) -> Result<Option<Update>, EventError> {
         self.check_action(action)?;
-        let pre: Vec<WorldSet> = action
-            .event_ids()
-            .map(|e| self.eval(action.event(e).precondition()))
-            .collect();
+        let evaluator = self.evaluator();
+        // Designated preconditions first: an inapplicable action costs no more than that.
+        let mut pre: Vec<Option<WorldSet>> = vec![None; action.num_events()];
+        for e in action.designated().iter() {
+            pre[e.index()] = Some(evaluator.eval(action.event(e).precondition()));
+        }
         let mut seeds = Vec::new();
         for w in self.designated.iter() {
             let before = seeds.len();
             for e in action.designated().iter() {
-                if pre[e.index()].contains(w) {
+                if pre[e.index()].as_ref().is_some_and(|p| p.contains(w)) {
                     seeds.push((w, e));
                 }
             }
@@ -203,8 +206,15 @@ impl KripkeModel {
                 return Ok(None);
             }
         }
+        let pre: Vec<WorldSet> = action
+            .event_ids()
+            .zip(pre)
+            .map(|(e, known)| {
+                known.unwrap_or_else(|| evaluator.eval(action.event(e).precondition()))
+            })
+            .collect();
         let frames = resolve_frames(self, action, config.observability);
-        let mut update = build_product(self, action, &pre, &frames, &seeds);
+        let mut update = build_product(self, &evaluator, action, &pre, &frames, &seeds);
         let designated = WorldSet::from_ids(
             update.model.num_worlds(),
             (0..seeds.len()).map(WorldId::new),
@@ -243,7 +253,7 @@ pub(crate) fn full_product(model: &KripkeModel, action: &EventModel) -> Update {
         })
         .collect();
     let frames = resolve_frames(model, action, ObservabilitySemantics::PerWorld);
-    build_product(model, action, &pre, &frames, &seeds)
+    build_product(model, &model.evaluator(), action, &pre, &frames, &seeds)
 }
 
 /// The frame through which an agent observes, for all worlds alike or world by world.
@@ -305,6 +315,7 @@ fn resolve_frames(
 /// and valuations.
 fn build_product(
     model: &KripkeModel,
+    evaluator: &Evaluator<'_>,
     action: &EventModel,
     pre: &[WorldSet],
     frames: &[AgentFrames],
@@ -368,7 +379,7 @@ fn build_product(
                 .event(e)
                 .postconditions()
                 .iter()
-                .map(|(p, phi)| (*p, model.eval(phi)))
+                .map(|(p, phi)| (*p, evaluator.eval(phi)))
                 .collect()
         })
         .collect();

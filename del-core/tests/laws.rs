@@ -23,7 +23,12 @@ const ATOMS: usize = 3;
 
 /// A random model: valuations, arbitrary relations, a non-empty designated set.
 fn arb_model(max_worlds: usize) -> impl Strategy<Value = KripkeModel> {
-    (1..=max_worlds).prop_flat_map(|n| {
+    arb_model_between(1, max_worlds)
+}
+
+/// A random model with between `min` and `max` worlds.
+fn arb_model_between(min: usize, max: usize) -> impl Strategy<Value = KripkeModel> {
+    (min..=max).prop_flat_map(|n| {
         (
             prop::collection::vec(prop::collection::vec(any::<bool>(), ATOMS), n),
             prop::collection::vec(prop::collection::vec((0..n, 0..n), 0..3 * n), AGENTS),
@@ -187,6 +192,18 @@ proptest! {
         let ext = m.extension(&f).unwrap();
         for w in m.worlds() {
             prop_assert_eq!(ext.contains(w), reference::holds(&m, w, &f).unwrap(), "world {}: {}", w, f.display(m.vocab()));
+        }
+    }
+
+    #[test]
+    fn general_evaluator_agrees_with_the_naive_reference_past_one_word(
+        m in arb_model_between(65, 100),
+        f in arb_formula(),
+    ) {
+        // Past 64 worlds the evaluator leaves the one-word fast path.
+        let ext = m.extension(&f).unwrap();
+        for w in m.worlds() {
+            prop_assert_eq!(ext.contains(w), reference::holds(&m, w, &f).unwrap());
         }
     }
 

@@ -12,10 +12,15 @@ fn main() {
     let p = sources.load(&args[2]).unwrap();
     let (loaded, diags) = load_task(&mut sources, d, Some(p), &[]);
     let loaded = loaded.unwrap_or_else(|| panic!("{diags:?}"));
-    let task: GroundTask = ground(&loaded).unwrap_or_else(|e| panic!("{}", e.display(&sources))).into();
+    let task: GroundTask = ground(&loaded)
+        .unwrap_or_else(|e| panic!("{}", e.display(&sources)))
+        .into();
     let steps: Vec<Step> = args[3..].iter().map(|s| Step::parse(s)).collect();
     for sem in [Semantics::Strict, Semantics::Lenient] {
         let v = validate_sequence(&task, &steps, sem).unwrap();
-        println!("{sem:?}: {} {} vac={:?} false={:?}", v.valid, v.reason, v.vacuous, v.false_beliefs);
+        println!(
+            "{sem:?}: {} {} vac={:?} false={:?}",
+            v.valid, v.reason, v.vacuous, v.false_beliefs
+        );
     }
 }

@@ -7,7 +7,9 @@
 
 use crate::ground_task::GroundTask;
 use crate::policy::Policy;
-use crate::search::{goal_holds, step, unfounded_goal, SearchError, Semantics, StepResult, Unfounded};
+use crate::search::{
+    goal_holds, step, unfounded_goal, SearchError, Semantics, StepResult, Unfounded,
+};
 use del_core::{AgentId, KripkeModel, WorldId};
 use serde::Serialize;
 
@@ -146,10 +148,23 @@ impl Replay<'_> {
 
     /// Records unfounded knowledge at step `number` (the goal is step "goal" after the last
     /// action); returns why it invalidates the plan in strict semantics, or `None` in lenient.
-    fn record(&mut self, model: &KripkeModel, number: usize, what: &str, unfounded: &Unfounded) -> Option<String> {
+    fn record(
+        &mut self,
+        model: &KripkeModel,
+        number: usize,
+        what: &str,
+        unfounded: &Unfounded,
+    ) -> Option<String> {
         let name = |a: &AgentId| self.task.vocab.agent_name(*a).to_owned();
-        let worlds: Vec<String> = unfounded.worlds.iter().map(|&w| model.world_name(w).into_owned()).collect();
-        for (agents, list) in [(&unfounded.vacuous, &mut self.vacuous), (&unfounded.false_belief, &mut self.false_beliefs)] {
+        let worlds: Vec<String> = unfounded
+            .worlds
+            .iter()
+            .map(|&w| model.world_name(w).into_owned())
+            .collect();
+        for (agents, list) in [
+            (&unfounded.vacuous, &mut self.vacuous),
+            (&unfounded.false_belief, &mut self.false_beliefs),
+        ] {
             for agent in agents {
                 list.push(VacuousStep {
                     step: number,
@@ -165,7 +180,10 @@ impl Replay<'_> {
         let mut why = Vec::new();
         if !unfounded.vacuous.is_empty() {
             let who: Vec<String> = unfounded.vacuous.iter().map(name).collect();
-            why.push(format!("{} consider(s) no world possible (vacuous knowledge)", who.join(", ")));
+            why.push(format!(
+                "{} consider(s) no world possible (vacuous knowledge)",
+                who.join(", ")
+            ));
         }
         if !unfounded.false_belief.is_empty() {
             let who: Vec<String> = unfounded.false_belief.iter().map(name).collect();
@@ -179,7 +197,9 @@ impl Replay<'_> {
 
     /// Checks the goal after `steps` steps: `None` if it holds, or why not.
     fn goal(&mut self, model: &KripkeModel, steps: usize) -> Result<Option<String>, ValidateError> {
-        if let Some(unfounded) = unfounded_goal(model, &self.task.goal).map_err(SearchError::from)? {
+        if let Some(unfounded) =
+            unfounded_goal(model, &self.task.goal).map_err(SearchError::from)?
+        {
             if let Some(reason) = self.record(model, steps + 1, "goal", &unfounded) {
                 return Ok(Some(format!(
                     "the goal holds after step {steps} only on unfounded knowledge at {}: {reason}",

@@ -49,21 +49,29 @@ pub fn step(
     semantics: Semantics,
     config: UpdateConfig,
 ) -> Result<StepResult, SearchError> {
-    let applicability = model.applicability(action)?;
-    if !applicability.is_applicable() {
+    let Some(update) = model.update_with(action, config)? else {
+        let applicability = model.applicability(action)?;
         return Ok(StepResult::NotApplicable {
             worlds: applicability.failing.iter().collect(),
         });
-    }
-    if semantics == Semantics::Strict {
+    };
+    // Where every relation is reflexive, knowledge is factive and never vacuous, so the
+    // strict reading of a precondition is its plain reading.
+    if semantics == Semantics::Strict && !all_reflexive(model) {
         if let Some(unfounded) = unfounded_worlds(model, action)? {
             return Ok(StepResult::Unfounded(unfounded));
         }
     }
-    let update = model
-        .update_with(action, config)?
-        .expect("applicability was checked above");
     Ok(StepResult::Applied(update))
+}
+
+/// Whether every agent considers every world itself possible.
+fn all_reflexive(model: &KripkeModel) -> bool {
+    model.vocab().agents().all(|a| {
+        model
+            .worlds()
+            .all(|w| model.successors(a, w).binary_search(&w).is_ok())
+    })
 }
 
 /// The designated worlds at which no designated event's precondition holds on true
@@ -139,7 +147,10 @@ fn blame(
 /// # Errors
 ///
 /// A goal that does not fit the vocabulary.
-pub fn unfounded_goal(model: &KripkeModel, goal: &Formula) -> Result<Option<Unfounded>, CheckError> {
+pub fn unfounded_goal(
+    model: &KripkeModel,
+    goal: &Formula,
+) -> Result<Option<Unfounded>, CheckError> {
     if !model.satisfies(goal)? {
         return Ok(None);
     }
@@ -163,8 +174,10 @@ pub fn goal_holds(
     semantics: Semantics,
 ) -> Result<bool, CheckError> {
     match semantics {
-        Semantics::Lenient => model.satisfies(goal),
-        Semantics::Strict => Ok(model.designated().is_subset(&model.strict_extension(goal)?)),
+        Semantics::Strict if !all_reflexive(model) => {
+            Ok(model.designated().is_subset(&model.strict_extension(goal)?))
+        }
+        _ => model.satisfies(goal),
     }
 }
 
