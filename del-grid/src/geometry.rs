@@ -51,8 +51,10 @@ impl Cell {
 ///
 /// Two geometries are compared with [`GridGeometry::check_same`], which tolerates the rounding of
 /// a resolution that went through a float32 (as in a ROS message): a geometry comparison at 1e-9
-/// refuses every exchange.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// refuses every exchange. `==` is the same tolerant comparison ([`GridGeometry::is_same`]), so
+/// that no caller compares geometries exactly by accident; like any comparison with a tolerance
+/// it is not transitive at the edge of the tolerance.
+#[derive(Clone, Copy, Debug)]
 pub struct GridGeometry {
     origin: Pose2,
     resolution: f64,
@@ -254,6 +256,12 @@ impl GridGeometry {
     }
 }
 
+impl PartialEq for GridGeometry {
+    fn eq(&self, other: &GridGeometry) -> bool {
+        self.is_same(other)
+    }
+}
+
 impl fmt::Display for GridGeometry {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
@@ -289,6 +297,7 @@ mod tests {
         let received = floor(0.05_f32 as f64);
         assert_ne!(sent.resolution(), received.resolution());
         assert!(sent.check_same(&received).is_ok());
+        assert_eq!(sent, received, "== is the tolerant comparison");
         assert!(floor(0.1).check_same(&sent).is_err());
     }
 
