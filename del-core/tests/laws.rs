@@ -272,8 +272,12 @@ proptest! {
         prop_assert!(strict.is_subset(&m.extension(&f).unwrap()));
         // Where every relation is serial nothing can hold vacuously.
         prop_assert_eq!(s5.strict_extension(&f).unwrap(), s5.extension(&f).unwrap());
-        if m.vacuity_audit().is_empty() && m.reachable().len() == m.num_worlds() {
+        // Where every relation is reflexive, knowledge is factive: nothing is vacuous or false.
+        // (Seriality alone would not do: D_G can be vacuous over serial relations whose
+        // intersection is empty.)
+        if m.vocab().agents().all(|a| m.frame_properties(a).reflexive) {
             prop_assert!(m.vacuous_extension(&f).unwrap().is_empty());
+            prop_assert_eq!(m.strict_extension(&f).unwrap(), m.extension(&f).unwrap());
         }
     }
 
