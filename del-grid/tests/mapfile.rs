@@ -376,6 +376,35 @@ proptest! {
 }
 
 #[test]
+fn a_picture_wider_than_a_grid_names_the_image() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut pgm = b"P5 16777217 1 255\n".to_vec();
+    pgm.resize(pgm.len() + 16_777_217, 254);
+    let path = write_map(dir.path(), GOOD_YAML, &pgm);
+    let message = load_map(&path).unwrap_err().to_string();
+    assert!(
+        message.contains("m.pgm: the picture cannot be a grid: width"),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_png_bomb_is_refused_before_allocating() {
+    // A 2^15 x 2^15 grey PNG claims 2^30 pixels; its header is enough to refuse it.
+    let mut bytes = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut bytes, 1 << 15, 1 << 15);
+        encoder.set_color(png::ColorType::Grayscale);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.write_header().unwrap();
+    }
+    let message = mapfile::parse_png(&bytes, Path::new("bomb.png"))
+        .unwrap_err()
+        .to_string();
+    assert!(message.starts_with("bomb.png:"), "{message}");
+}
+
+#[test]
 fn a_huge_plain_header_does_not_reserve_memory_it_cannot_fill() {
     let message = mapfile::parse_pgm(b"P2 60000 60000 255\n0 0 0", Path::new("big.pgm"))
         .unwrap_err()

@@ -90,7 +90,9 @@ pub fn load_map(yaml_path: impl AsRef<Path>) -> Result<LoadedMap, Error> {
 /// The grid an image stands for under its metadata; `file` is named in errors.
 ///
 /// # Errors
-/// [`ErrorKind::Image`] for a raw-mode pixel outside 0..=100 and 255.
+/// [`ErrorKind::Image`] naming `file` for a raw-mode pixel outside 0..=100 and 255, or a picture
+/// too large for a grid; [`ErrorKind::DataLength`] for a picture whose sample count is not
+/// `width * height`.
 pub fn decode(
     image: &Picture,
     metadata: &MapMetadata,
@@ -101,7 +103,14 @@ pub fn decode(
         metadata.resolution,
         image.width,
         image.height,
-    )?;
+    )
+    .map_err(|e| {
+        Error::new(ErrorKind::Image {
+            file: file.to_path_buf(),
+            offset: None,
+            message: format!("the picture cannot be a grid: {e}"),
+        })
+    })?;
     let thresholds = metadata.thresholds;
     let mut data = vec![UNKNOWN; geometry.cell_count()];
     let cells = geometry.cell_count();

@@ -7,6 +7,9 @@ use crate::error::{Error, ErrorKind};
 
 use super::picture::Picture;
 
+/// The most pixels a map picture may have (16384 × 16384).
+const MAX_PIXELS: usize = 1 << 28;
+
 /// The first eight bytes of every PNG file.
 pub(super) const SIGNATURE: &[u8] = b"\x89PNG\r\n\x1a\n";
 
@@ -25,10 +28,14 @@ fn image_error(file: &Path, message: String) -> Error {
 /// (or a transparency chunk) is kept.
 ///
 /// # Errors
-/// [`ErrorKind::Image`] naming the file, with the decoder's message.
+/// [`ErrorKind::Image`] naming the file, with the decoder's message; a picture of more than
+/// 2^28 pixels is refused.
 pub fn parse_png(bytes: &[u8], file: &Path) -> Result<Picture, Error> {
     let fail = |e: png::DecodingError| image_error(file, format!("malformed PNG: {e}"));
-    let mut decoder = png::Decoder::new(Cursor::new(bytes));
+    // A small compressed file can claim a huge picture: the decoder may allocate at most
+    // 1 GiB, and the picture may hold at most 2^28 pixels.
+    let mut decoder =
+        png::Decoder::new_with_limits(Cursor::new(bytes), png::Limits { bytes: 1 << 30 });
     decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
     let mut reader = decoder.read_info().map_err(fail)?;
     let (width, height) = {
@@ -37,7 +44,7 @@ pub fn parse_png(bytes: &[u8], file: &Path) -> Result<Picture, Error> {
     };
     if width
         .checked_mul(height)
-        .is_none_or(|n| n == 0 || n > u32::MAX as usize)
+        .is_none_or(|n| n == 0 || n > MAX_PIXELS)
     {
         return Err(image_error(
             file,
