@@ -18,7 +18,7 @@ use fixedbitset::FixedBitSet;
 use crate::error::{Error, ErrorKind};
 use crate::geometry::GridGeometry;
 use crate::occupancy::{OccupancyGrid, Thresholds, UNKNOWN};
-use crate::region::Region;
+use crate::region::{Region, RegionReading};
 
 /// A source of a knowledge map (the robot's own map, or a robot it hears from).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -236,6 +236,30 @@ impl KnowledgeMap {
     /// The regions, in the order they were added.
     pub fn regions(&self) -> &[(String, Region)] {
         &self.regions
+    }
+
+    /// How a region (by its position from [`KnowledgeMap::add_region`]) reads in the fused view.
+    ///
+    /// # Errors
+    /// [`ErrorKind::OutOfRange`] naming `region` for a position past the last region.
+    pub fn read(&self, region: usize) -> Result<RegionReading, Error> {
+        self.region(region)?.read(&self.fused, &self.thresholds)
+    }
+
+    /// How a region reads in one source's layer alone: what that source saw, or was told.
+    ///
+    /// # Errors
+    /// As [`KnowledgeMap::read`], or [`ErrorKind::UnknownSource`].
+    pub fn read_layer(&self, source: SourceId, region: usize) -> Result<RegionReading, Error> {
+        let layer = self.layer(source)?;
+        self.region(region)?.read(layer, &self.thresholds)
+    }
+
+    fn region(&self, region: usize) -> Result<&Region, Error> {
+        self.regions
+            .get(region)
+            .map(|(_, r)| r)
+            .ok_or_else(|| Error::out_of_range("region", region, "a position from add_region"))
     }
 
     /// The geometry.

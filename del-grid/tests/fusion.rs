@@ -130,6 +130,13 @@ fn what_the_carrier_saw_against_what_it_was_told() {
     assert_eq!(report.new_contradictions, 9);
     assert_eq!(k.contradictions_between(own, west).unwrap().count(), 9);
     assert_eq!(k.contradictions_between(west, east).unwrap().count(), 0);
+    assert_eq!(k.read(t2).unwrap().verdict, del_grid::Verdict::Blocked);
+    assert_eq!(
+        k.read_layer(west, t2).unwrap().verdict,
+        del_grid::Verdict::Clear
+    );
+    assert_eq!(k.read_layer(own, t2).unwrap().occupied, 9);
+    assert!(k.read(7).unwrap_err().to_string().contains("region = 7"));
     // The fused view reads the bay blocked, as the report's merge did; the layers tell why.
     assert_eq!(
         bay.read(k.fused(), k.thresholds()).unwrap().verdict,
