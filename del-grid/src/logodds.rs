@@ -178,8 +178,8 @@ impl LogOddsGrid {
                 None => UNKNOWN,
             })
             .collect();
-        OccupancyGrid::from_data(self.geometry, data)
-            .expect("probabilities lie in 0..=1, so values lie in 0..=100")
+        // Probabilities lie in 0..=1, so the values lie in 0..=100.
+        OccupancyGrid::from_valid_data(self.geometry, data)
     }
 }
 

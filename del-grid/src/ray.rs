@@ -45,8 +45,11 @@ impl GridRay {
     /// [`GridGeometry::world_to_grid`]) on a `width × height` grid.
     ///
     /// The segment is clipped to the grid first; a segment that misses the grid, or has a
-    /// non-finite end, yields no cell.
+    /// non-finite end, or a grid with no cell, yields no cell.
     pub fn new(width: usize, height: usize, from: (f64, f64), to: (f64, f64)) -> GridRay {
+        if width == 0 || height == 0 {
+            return GridRay::empty();
+        }
         let ends_inside = inside(width, height, to);
         match clip(width as f64, height as f64, from, to) {
             Some((a, b)) => GridRay::between(width, height, a, b, ends_inside),
@@ -228,6 +231,7 @@ mod tests {
         assert_eq!(cells.last(), Some(&Cell::new(3, 1)));
         assert_eq!(GridRay::new(4, 4, (-3.0, -3.0), (-1.0, 9.0)).count(), 0);
         assert_eq!(GridRay::new(4, 4, (f64::NAN, 0.0), (1.0, 1.0)).count(), 0);
+        assert_eq!(GridRay::new(0, 4, (0.0, 0.0), (0.0, 1.0)).count(), 0);
         let entering: Vec<Cell> = GridRay::new(4, 4, (-2.0, 0.5), (1.5, 0.5)).collect();
         assert_eq!(entering, vec![Cell::new(0, 0), Cell::new(1, 0)]);
     }

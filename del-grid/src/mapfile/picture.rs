@@ -53,9 +53,17 @@ impl Picture {
     /// The picture encoded in a format.
     ///
     /// # Errors
+    /// [`ErrorKind::DataLength`] if the samples are not `width * height`;
     /// [`ErrorKind::Unrepresentable`] for a transparent pixel in a PGM, which has no alpha
     /// channel; for a PNG, as the encoder reports.
     pub fn encode(&self, format: ImageFormat) -> Result<Vec<u8>, Error> {
+        let samples = self.width.saturating_mul(self.height);
+        if self.pixels.len() != samples {
+            return Err(Error::data_length("pixels", samples, self.pixels.len()));
+        }
+        if let Some(alpha) = self.alpha.as_ref().filter(|a| a.len() != samples) {
+            return Err(Error::data_length("alpha", samples, alpha.len()));
+        }
         match format {
             ImageFormat::Pgm => {
                 if let Some(index) = self
