@@ -112,15 +112,17 @@ impl ScanCache {
     }
 
     fn prepare(&mut self, cells: usize) {
-        if self.hit.len() != cells {
+        if self.hit.len() == cells {
+            for &i in &self.hits {
+                self.hit.remove(i);
+            }
+            for &i in &self.misses {
+                self.missed.remove(i);
+            }
+        } else {
+            // A cache last used on another grid starts afresh.
             self.hit = FixedBitSet::with_capacity(cells);
             self.missed = FixedBitSet::with_capacity(cells);
-        }
-        for &i in &self.hits {
-            self.hit.remove(i);
-        }
-        for &i in &self.misses {
-            self.missed.remove(i);
         }
         self.hits.clear();
         self.misses.clear();
@@ -274,6 +276,12 @@ mod tests {
             assert_eq!(a, b);
         }
         assert_eq!(fresh.to_occupancy(), cached.to_occupancy());
+        // The same cache on a smaller grid.
+        let small = GridGeometry::new(Pose2::default(), 1.0, 3, 1).unwrap();
+        let mut other = LogOddsGrid::new(small, LogOddsConfig::default());
+        let update =
+            integrate_scan_with(&mut cache, &mut other, Pose2::new(0.5, 0.5, 0.0), &scans[0]);
+        assert_eq!(update.free_cells, 3);
         // The second scan's beam crosses cells 3 and 6, which the first scan hit: a hit then a
         // miss is log-odds ln(0.7/0.3) + ln(0.4/0.6) = 0.442, a probability of 0.61.
         assert_eq!(cached.to_occupancy().data()[3], 61);
