@@ -1,0 +1,45 @@
+//! Loading and grounding a task from files, with diagnostics on standard error.
+
+use crate::TaskFiles;
+use del_plan::epddl::ground::{ground, Grounding};
+use del_plan::epddl::{load_task, LoadedTask, Severity, SourceMap};
+
+/// A loaded task and the source map its diagnostics refer to.
+pub struct Loaded {
+    pub sources: SourceMap,
+    pub task: LoadedTask,
+}
+
+/// Parses and type-checks the files; prints every diagnostic; fails on errors.
+pub fn load(files: &TaskFiles) -> Result<Loaded, String> {
+    let mut sources = SourceMap::new();
+    let read = |sources: &mut SourceMap, path: &std::path::Path| {
+        sources
+            .load(path)
+            .map_err(|e| format!("{}: {e}", path.display()))
+    };
+    let domain = read(&mut sources, &files.domain)?;
+    let problem = read(&mut sources, &files.problem)?;
+    let mut libraries = Vec::new();
+    for path in &files.libraries {
+        libraries.push(read(&mut sources, path)?);
+    }
+    let (task, diagnostics) = load_task(&mut sources, domain, Some(problem), &libraries);
+    let mut errors = 0;
+    for diagnostic in &diagnostics {
+        eprintln!("{}", diagnostic.display(&sources));
+        if diagnostic.severity() == Severity::Error {
+            errors += 1;
+        }
+    }
+    match task {
+        Some(task) if errors == 0 && !task.checked.has_errors() => Ok(Loaded { sources, task }),
+        _ => Err(format!("the specification has {} error(s)", errors.max(1))),
+    }
+}
+
+/// Loads and grounds the files.
+pub fn load_and_ground(files: &TaskFiles) -> Result<Grounding, String> {
+    let loaded = load(files)?;
+    ground(&loaded.task).map_err(|d| d.display(&loaded.sources).to_string())
+}

@@ -1,0 +1,137 @@
+//! `delkit`: the command-line tool of del-plan, with plank's flags.
+//!
+//! ```text
+//! delkit parse    -d DOMAIN -p PROBLEM [-l LIB...]
+//! delkit ground   -d DOMAIN -p PROBLEM [-l LIB...] [--json]
+//! delkit plan     -d DOMAIN -p PROBLEM [-l LIB...] [--strategy aostar|bfs|astar|greedy] [--lenient] [--json] [--dot FILE]
+//! delkit validate -d DOMAIN -p PROBLEM [-l LIB...] (-a ACTION[:EVENT]... | --policy FILE) [--lenient] [--json]
+//! delkit trace    -d DOMAIN -p PROBLEM [-l LIB...] -a ACTION[:EVENT]... --family PRED [--group a,b]... [--json]
+//! ```
+//!
+//! Exit status: 0 on success (for `validate`, a valid plan), 1 for an invalid specification or
+//! plan, 2 for bad usage. Messages go to standard error; results to standard output.
+
+mod commands;
+mod load;
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// The files of a planning task.
+#[derive(Args, Debug)]
+struct TaskFiles {
+    /// The EPDDL domain file.
+    #[arg(short = 'd', long = "domain")]
+    domain: PathBuf,
+    /// The EPDDL problem file.
+    #[arg(short = 'p', long = "problem")]
+    problem: PathBuf,
+    /// Action-type library files, added to the built-in `basic` and `intermediate` (a file
+    /// defining a library of the same name overrides it).
+    #[arg(short = 'l', long = "library")]
+    libraries: Vec<PathBuf>,
+}
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "delkit",
+    version,
+    about = "Epistemic planning with EPDDL: parse, ground, plan, validate, trace."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Parse and type-check a domain and problem.
+    Parse {
+        #[command(flatten)]
+        files: TaskFiles,
+    },
+    /// Ground a task and report its atoms, actions and agents.
+    Ground {
+        #[command(flatten)]
+        files: TaskFiles,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Search for a plan.
+    Plan {
+        #[command(flatten)]
+        files: TaskFiles,
+        /// The search strategy.
+        #[arg(long, default_value = "aostar", value_parser = ["aostar", "bfs", "astar", "greedy"])]
+        strategy: String,
+        /// Plain DEL semantics: accept knowledge that holds only vacuously.
+        #[arg(long)]
+        lenient: bool,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Write the policy as Graphviz DOT to this file.
+        #[arg(long)]
+        dot: Option<PathBuf>,
+        /// Stop after this many distinct states.
+        #[arg(long)]
+        node_limit: Option<usize>,
+        /// Stop after this many seconds.
+        #[arg(long)]
+        time_limit: Option<f64>,
+    },
+    /// Validate a sequence of actions or a policy.
+    Validate {
+        #[command(flatten)]
+        files: TaskFiles,
+        /// The actions, in order (`action` or `action:event`).
+        #[arg(short = 'a', long = "actions", num_args = 1.., conflicts_with = "policy")]
+        actions: Vec<String>,
+        /// A policy in the JSON form `delkit plan --json` prints (its `policy` field, or the
+        /// whole output).
+        #[arg(long)]
+        policy: Option<PathBuf>,
+        /// Plain DEL semantics.
+        #[arg(long)]
+        lenient: bool,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The model after each step: |W|, |W_d| and what each agent and group considers possible.
+    Trace {
+        #[command(flatten)]
+        files: TaskFiles,
+        /// The actions, in order (`action` or `action:event`).
+        #[arg(short = 'a', long = "actions", num_args = 1.., required = true)]
+        actions: Vec<String>,
+        /// The atom family: a predicate (`open`, every argument free) or a pattern (`open(?)`).
+        #[arg(long)]
+        family: String,
+        /// A group whose distributed knowledge gets a column (`west,east`); repeatable.
+        #[arg(long = "group")]
+        groups: Vec<String>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => {
+            let _ = err.print();
+            return ExitCode::from(if err.use_stderr() { 2 } else { 0 });
+        }
+    };
+    match commands::run(cli.command) {
+        Ok(code) => code,
+        Err(message) => {
+            eprintln!("delkit: {message}");
+            ExitCode::from(1)
+        }
+    }
+}
