@@ -187,6 +187,10 @@ fn clip(w: f64, h: f64, a: (f64, f64), b: (f64, f64)) -> Option<((f64, f64), (f6
         return None;
     }
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    if !(dx.is_finite() && dy.is_finite()) {
+        // Ends near ±f64::MAX on opposite sides: no cell of a grid is meant.
+        return None;
+    }
     let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
     for (p, q) in [(-dx, a.0), (dx, w - a.0), (-dy, a.1), (dy, h - a.1)] {
         if p == 0.0 {

@@ -79,3 +79,34 @@ fn a_diagonal_visits_one_cell_per_crossing() {
     assert_eq!(cells[0], Cell::new(0, 0));
     assert_eq!(cells[8], Cell::new(5, 3));
 }
+
+fn any_coordinate() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        -30.0..30.0f64,
+        any::<f64>(),
+        Just(f64::MAX),
+        Just(f64::MIN),
+        Just(f64::INFINITY),
+        Just(f64::NAN),
+        Just(0.0),
+        Just(16.0),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// Any coordinates at all: no panic, every cell inside the grid, 4-connected, and no more
+    /// cells than a ray can cross.
+    #[test]
+    fn any_input_gives_a_well_formed_ray(
+        ax in any_coordinate(), ay in any_coordinate(), bx in any_coordinate(), by in any_coordinate(),
+    ) {
+        let cells: Vec<Cell> = GridRay::new(W, H, (ax, ay), (bx, by)).collect();
+        prop_assert!(cells.len() <= W + H);
+        prop_assert!(cells.iter().all(|c| c.x < W && c.y < H));
+        for pair in cells.windows(2) {
+            prop_assert_eq!(pair[0].x.abs_diff(pair[1].x) + pair[0].y.abs_diff(pair[1].y), 1);
+        }
+    }
+}

@@ -1,7 +1,8 @@
 //! Integration tests of scan integration: a 360-beam scan in a walled room.
 
-use del_grid::scan::{integrate_scan, LaserScan};
+use del_grid::scan::{integrate_scan, integrate_scan_with, LaserScan, ScanCache};
 use del_grid::{Cell, CellState, GridGeometry, LogOddsConfig, LogOddsGrid, Pose2, Thresholds};
+use proptest::prelude::*;
 
 /// The room: walls on the lines x = ±3 and y = ±2 (metres), the grid 8 × 6 m at 0.05 m.
 fn room() -> GridGeometry {
@@ -107,5 +108,27 @@ fn max_range_beams_clear_without_marking() {
                 "cleared beyond range_max at ({x}, {y})"
             );
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Any ranges and any pose: no panic, and only cells a beam reached change.
+    #[test]
+    fn any_scan_at_any_pose_integrates(
+        ranges in proptest::collection::vec(prop_oneof![any::<f32>(), 0.0f32..5.0, Just(f32::INFINITY), Just(f32::NAN)], 0..40),
+        x in prop_oneof![-10.0..10.0f64, any::<f64>()],
+        y in prop_oneof![-10.0..10.0f64, any::<f64>()],
+        yaw in any::<f64>(),
+    ) {
+        let geometry = room();
+        let mut grid = LogOddsGrid::new(geometry, LogOddsConfig::default());
+        let scan = LaserScan::new(-1.0, 0.05, 0.1, 3.5, ranges.clone()).unwrap();
+        let mut cache = ScanCache::new();
+        let update = integrate_scan_with(&mut cache, &mut grid, Pose2::new(x, y, yaw), &scan);
+        prop_assert!(update.hit_beams + update.max_range_beams + update.invalid_beams <= ranges.len());
+        let changed = grid.to_occupancy().data().iter().filter(|&&v| v >= 0).count();
+        prop_assert_eq!(changed, update.free_cells + update.occupied_cells);
     }
 }
