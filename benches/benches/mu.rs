@@ -4,7 +4,8 @@
 //! hand-written padded-queue BFS on the same floor (the physical limit for this formula) and
 //! against the reference Kleene iteration.
 //!
-//! Criterion times the fast evaluator and the BFS. The reference takes seconds to minutes per
+//! Criterion times the fast evaluator, the BFS and the generic semi-naive engine (the fast
+//! evaluator with its reachability kernel turned off). The reference takes seconds to minutes per
 //! query on this grid, so it is timed once per floor in the same run (set
 //! `MU_BENCH_SKIP_REFERENCE=1` to leave it out). After the criterion run the ratios are
 //! printed, with the fast evaluator and the BFS timed again here (the median of several runs)
@@ -95,7 +96,8 @@ fn warehouse_floor() -> Floor {
         |x: usize, y: usize| block.contains(&y) && bays.iter().any(|&(a, b)| (a..b).contains(&x));
     let rack = |x: usize, y: usize| {
         let lane = (140..170).contains(&x);
-        let storage = (y < 220 || y > 300) && y % 24 < 6 && (10..WIDTH - 10).contains(&x) && !lane;
+        let storage =
+            !(220..=300).contains(&y) && y % 24 < 6 && (10..WIDTH - 10).contains(&x) && !lane;
         let shelving = block.contains(&y) && (y - block.start) % 10 < 7;
         storage || (shelving && !in_bay(x, y))
     };
@@ -228,6 +230,8 @@ fn main() {
     };
     let formula: MuFormula = parse("mu Z. dock | (free | bay & kopen) & <>Z").unwrap();
     let evaluator = Evaluator::new(Config::new());
+    // The semi-naive engine without the reachability kernel, to show what it costs.
+    let generic = Evaluator::new(Config::new().reachability_kernel(false));
     let floors = [
         open_floor(),
         obstacle_floor(),
@@ -266,6 +270,9 @@ fn main() {
             b.iter(|| black_box(evaluator.evaluate(&formula, &d).unwrap()))
         });
         group.bench_function("bfs_baseline", |b| b.iter(|| black_box(bfs(&prepared))));
+        group.bench_function("generic_engine", |b| {
+            b.iter(|| black_box(generic.evaluate(&formula, &d).unwrap()))
+        });
         group.finish();
 
         let (fast_time, bfs_time) = paired_timings(
@@ -273,6 +280,15 @@ fn main() {
             || drop(black_box(bfs(&prepared))),
             51,
         );
+        let mut generic_runs: Vec<Duration> = (0..11)
+            .map(|_| {
+                let t = Instant::now();
+                drop(black_box(generic.evaluate(&formula, &d).unwrap()));
+                t.elapsed()
+            })
+            .collect();
+        generic_runs.sort();
+        let generic_time = generic_runs[5];
         let reference_time = (!skip_reference).then(|| {
             let t = Instant::now();
             let slow = reference::evaluate(&formula, &d, &Config::new()).unwrap();
@@ -286,6 +302,7 @@ fn main() {
             fast.count(0),
             fast_time,
             bfs_time,
+            generic_time,
             reference_time,
         ));
     }
@@ -293,10 +310,21 @@ fn main() {
 
     println!("\nmu_reach on {WIDTH} x {HEIGHT} x 3 worlds (same run; median / minimum of 51 paired runs):");
     println!(
-        "{:<12} {:>6} {:>8} {:>17} {:>17} {:>10} {:>11} {:>10}",
-        "floor", "iters", "cells_w0", "fast ms", "bfs ms", "reference", "fast/bfs", "ref/fast"
+        "{:<12} {:>6} {:>8} {:>17} {:>17} {:>10} {:>10} {:>11} {:>11} {:>10}",
+        "floor",
+        "iters",
+        "cells_w0",
+        "fast ms",
+        "bfs ms",
+        "generic ms",
+        "reference",
+        "fast/bfs",
+        "generic/bfs",
+        "ref/fast"
     );
-    for (name, iterations, cells, (fast_med, fast_min), (bfs_med, bfs_min), reference) in summary {
+    for (name, iterations, cells, (fast_med, fast_min), (bfs_med, bfs_min), generic, reference) in
+        summary
+    {
         let ms = |d: Duration| d.as_secs_f64() * 1e3;
         let (ref_text, ratio_ref) = match reference {
             Some(r) => (
@@ -306,14 +334,16 @@ fn main() {
             None => ("skipped".to_owned(), "-".to_owned()),
         };
         println!(
-            "{name:<12} {iterations:>6} {cells:>8} {:>8.3} / {:>6.3} {:>8.3} / {:>6.3} {ref_text:>10} {:>5.2} / {:>4.2} {ratio_ref:>10}",
+            "{name:<12} {iterations:>6} {cells:>8} {:>8.3} / {:>6.3} {:>8.3} / {:>6.3} {:>10.3} {ref_text:>10} {:>5.2} / {:>4.2} {:>11.2} {ratio_ref:>10}",
             ms(fast_med),
             ms(fast_min),
             ms(bfs_med),
             ms(bfs_min),
+            ms(generic),
             ms(fast_med) / ms(bfs_med),
             ms(fast_min) / ms(bfs_min),
+            ms(generic) / ms(bfs_med),
         );
     }
-    println!("(ref/fast divides the single reference run by the fast median)");
+    println!("(generic: median of 11 runs; ref/fast divides the single reference run by the fast median)");
 }

@@ -33,6 +33,7 @@ use std::rc::Rc;
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Default)]
 pub struct Config {
     pub(crate) connectivity: Connectivity,
+    pub(crate) generic_only: bool,
 }
 
 impl Config {
@@ -53,6 +54,21 @@ impl Config {
     #[must_use]
     pub fn get_connectivity(&self) -> Connectivity {
         self.connectivity
+    }
+
+    /// Whether the reachability kernel may solve a root of the form μZ. (T ∨ (S ∧ ◇Z))
+    /// (the default). Turning it off makes the generic semi-naive engine solve it, with the
+    /// same result; that is for tests and benchmarks of the engine.
+    #[must_use]
+    pub fn reachability_kernel(mut self, enabled: bool) -> Self {
+        self.generic_only = !enabled;
+        self
+    }
+
+    /// Whether the reachability kernel may be used.
+    #[must_use]
+    pub fn get_reachability_kernel(&self) -> bool {
+        !self.generic_only
     }
 }
 
@@ -117,7 +133,10 @@ impl Evaluator {
             Ir::Mu { var, body, .. } | Ir::CoMu { var, body, .. } => {
                 let mut stages = vec![0u32; layout.total_bits()];
                 let mut solver = Solver::new(body, Some(*var), &[*var], &mut arena, &ctx);
-                let iterations = match solver.as_reach(*var) {
+                let kernel = (!self.config.generic_only)
+                    .then(|| solver.as_reach(*var))
+                    .flatten();
+                let iterations = match kernel {
                     Some((target, safe)) => {
                         reach(&ctx, &target, &safe, &mut arena[*var], &mut stages)
                     }

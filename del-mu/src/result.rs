@@ -176,7 +176,7 @@ impl MuResult {
     ) -> Result<(), ResultError> {
         let mismatch = |what: String| ResultError::new(ResultErrorKind::Mismatch, what);
         if self.layout != Layout::new(domain.width(), domain.height(), domain.num_worlds())
-            || self.connectivity != config.connectivity
+            || self.connectivity != config.get_connectivity()
         {
             return Err(mismatch("grid, worlds or connectivity".into()));
         }

@@ -57,6 +57,11 @@ fn random_model(rng: &mut Rng, worlds: usize) -> (KripkeModel, AtomId) {
 
 fn assert_same(formula: &MuFormula, domain: &Domain<'_>, config: Config) {
     let fast = Evaluator::new(config).evaluate(formula, domain).unwrap();
+    // The generic engine and the reachability kernel agree, too.
+    let generic = Evaluator::new(config.reachability_kernel(false))
+        .evaluate(formula, domain)
+        .unwrap();
+    assert_eq!(fast, generic, "kernel against generic engine on {formula}");
     let slow = reference::evaluate(formula, domain, &config).unwrap();
     assert_eq!(
         fast.iterations(),
