@@ -126,23 +126,27 @@ impl LowerEnvelope {
         !self.apexes.is_empty()
     }
 
-    /// The cells of `0..width` on which parabola `k` is the lowest: `(boundaries[k],
-    /// boundaries[k + 1]]` in whole cells (a tie at a boundary gives the same value either way).
-    fn lowest_span(&self, k: usize, width: usize) -> Range<usize> {
-        let after = |boundary: f64| (floor(boundary) + 1).clamp(0, width as i64) as usize;
-        let from = if k == 0 { 0 } else { after(self.boundaries[k]) };
-        let to = if k + 1 == self.apexes.len() {
-            width
-        } else {
-            after(self.boundaries[k + 1])
-        };
-        from..to.max(from)
+    /// Each parabola's apex `(v, f(v))` with the cells of `0..width` on which it is the
+    /// lowest: `(boundaries[k], boundaries[k + 1]]` in whole cells (a tie at a boundary gives
+    /// the same value either way). Each span starts where the previous one ended.
+    fn spans(&self, width: usize) -> impl Iterator<Item = ((i64, i64), Range<usize>)> + '_ {
+        let after = move |boundary: f64| (floor(boundary) + 1).clamp(0, width as i64) as usize;
+        let mut start = 0;
+        self.apexes.iter().enumerate().map(move |(k, &apex)| {
+            let end = match self.boundaries.get(k + 1) {
+                Some(&next) => after(next).max(start),
+                None => width,
+            };
+            let span = start..end;
+            start = end;
+            (apex, span)
+        })
     }
 
     /// Call `visit(x, squared distance)` for each `x` of `0..width`, ascending.
     pub(crate) fn evaluate(&self, width: usize, mut visit: impl FnMut(usize, u64)) {
-        for (k, &(v, fv)) in self.apexes.iter().enumerate() {
-            for x in self.lowest_span(k, width) {
+        for ((v, fv), span) in self.spans(width) {
+            for x in span {
                 let dx = x as i64 - v;
                 visit(x, (dx * dx + fv) as u64);
             }
@@ -150,22 +154,21 @@ impl LowerEnvelope {
     }
 
     /// Call `visit(run)`, ascending, for the maximal runs of cells of `0..width` whose squared
-    /// distance is at most `limit`. On the span where parabola `k` is lowest, those cells are
-    /// the ones within `√(limit − f(v))` of its apex, so no cell is evaluated one by one; runs of
-    /// neighbouring parabolas that touch are joined before they are visited.
+    /// distance is at most `roots.limit()`. On the span where a parabola is lowest, those cells
+    /// are the ones within `√(limit − f(v))` of its apex, so no cell is evaluated one by one;
+    /// runs of neighbouring parabolas that touch are joined before they are visited.
     pub(crate) fn runs_within(
         &self,
         width: usize,
-        limit: u64,
+        roots: &SquareRoots,
         mut visit: impl FnMut(Range<usize>),
     ) {
         let mut pending: Option<Range<usize>> = None;
-        for (k, &(v, fv)) in self.apexes.iter().enumerate() {
-            let Some(room) = limit.checked_sub(fv as u64) else {
+        for ((v, fv), span) in self.spans(width) {
+            let Some(room) = roots.limit.checked_sub(fv as u64) else {
                 continue;
             };
-            let half = isqrt(room) as i64;
-            let span = self.lowest_span(k, width);
+            let half = roots.floor_sqrt(room) as i64;
             let from = (v - half).max(span.start as i64) as usize;
             let to = ((v + half + 1).max(0) as usize).min(span.end);
             if from >= to {
@@ -182,6 +185,35 @@ impl LowerEnvelope {
         }
         if let Some(run) = pending {
             visit(run);
+        }
+    }
+}
+
+/// A limit on squared distances, and `⌊√n⌋` for `n` up to it: tabulated for small limits (the
+/// radius of an inflation is a few cells), computed otherwise.
+#[derive(Debug)]
+pub(crate) struct SquareRoots {
+    limit: u64,
+    table: Vec<u32>,
+}
+
+impl SquareRoots {
+    /// The largest limit whose roots are tabulated.
+    const TABULATED: u64 = 1 << 14;
+
+    pub(crate) fn new(limit: u64) -> SquareRoots {
+        let table = if limit <= Self::TABULATED {
+            (0..=limit).map(|n| isqrt(n) as u32).collect()
+        } else {
+            Vec::new()
+        };
+        SquareRoots { limit, table }
+    }
+
+    fn floor_sqrt(&self, n: u64) -> u64 {
+        match self.table.get(n as usize) {
+            Some(&root) => u64::from(root),
+            None => isqrt(n),
         }
     }
 }
@@ -253,13 +285,13 @@ mod tests {
         envelope.evaluate(5, |x, d| values.push((x, d)));
         assert_eq!(values, vec![(0, 0), (1, 1), (2, 4), (3, 2), (4, 1)]);
         let mut runs = Vec::new();
-        envelope.runs_within(5, 2, |run| runs.push(run));
+        envelope.runs_within(5, &SquareRoots::new(2), |run| runs.push(run));
         assert_eq!(runs, vec![0..2, 3..5]);
         runs.clear();
-        envelope.runs_within(5, 4, |run| runs.push(run));
+        envelope.runs_within(5, &SquareRoots::new(1 << 20), |run| runs.push(run));
         assert_eq!(runs, vec![0..5], "touching runs are joined");
         runs.clear();
-        envelope.runs_within(5, 0, |run| runs.push(run));
+        envelope.runs_within(5, &SquareRoots::new(0), |run| runs.push(run));
         assert_eq!(runs, vec![0..1]);
     }
 }

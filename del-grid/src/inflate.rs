@@ -11,7 +11,7 @@
 
 use fixedbitset::FixedBitSet;
 
-use crate::distance::{column_steps, LowerEnvelope, StepCount};
+use crate::distance::{column_steps, LowerEnvelope, SquareRoots, StepCount};
 use crate::error::Error;
 use crate::geometry::GridGeometry;
 use crate::occupancy::{OccupancyGrid, Thresholds, UNKNOWN};
@@ -150,10 +150,11 @@ fn mask_within<S: StepCount>(
     let steps = column_steps(width, geometry.height(), bound, is_obstacle);
     let mut mask = FixedBitSet::with_capacity(geometry.cell_count());
     let mut envelope = LowerEnvelope::default();
+    let roots = SquareRoots::new(limit);
     for (y, row) in steps.chunks_exact(width).enumerate() {
         if envelope.build(row) {
             let start = y * width;
-            envelope.runs_within(width, limit, |run| {
+            envelope.runs_within(width, &roots, |run| {
                 mask.insert_range(start + run.start..start + run.end);
             });
         }
