@@ -35,7 +35,8 @@ pub enum ActionKind {
     Ontic,
     /// Reveals a fact: events `pos` and `neg`, both designated (the executor learns which).
     Sensing,
-    /// States a fact: events `pos` (designated) and `neg`.
+    /// States a fact: events `pos` (designated) and `neg`; a private announcement has `pos`
+    /// only.
     Announcement,
 }
 
@@ -130,12 +131,14 @@ impl ActionType {
         Some(Self::new(visibility, kind))
     }
 
-    /// The number of events a caller supplies (`nil` is added by the type).
+    /// The number of events a caller supplies (`nil` is added by the type): `pos` for ontic
+    /// actions and private announcements (whose only alternative is `nil`, as in
+    /// `intermediate`), `pos` and `neg` otherwise.
     #[must_use]
     pub fn num_events(self) -> usize {
-        match self.kind {
-            ActionKind::Ontic => 1,
-            ActionKind::Sensing | ActionKind::Announcement => 2,
+        match (self.kind, self.visibility) {
+            (ActionKind::Ontic, _) | (ActionKind::Announcement, Visibility::Private) => 1,
+            (ActionKind::Sensing | ActionKind::Announcement, _) => 2,
         }
     }
 
@@ -161,8 +164,8 @@ impl ActionType {
         }
     }
 
-    /// Builds the event model of this type from its events (`pos`, then `neg` for sensing and
-    /// announcements) and each agent's observability (every agent of the vocabulary must have
+    /// Builds the event model of this type from its events (`pos`, then `neg` where the type
+    /// has one: see [`num_events`](Self::num_events)) and each agent's observability (every agent of the vocabulary must have
     /// one, in `observers` or through `default`).
     ///
     /// # Errors

@@ -2,8 +2,8 @@
 //! east and carrier, bays t1..t3 of which exactly one is open, and the 72 ground actions
 //! survey, share-open, share-shut and cross.
 //!
-//! The EPDDL text of the same domain lives in `examples/pass-through/epddl/`; this module is
-//! the reference its grounding is compared with, and what the Tables 2 and 3 trace runs on.
+//! The EPDDL text of the same domain lives in `examples/pass-through/epddl/` (same action,
+//! event and atom names); this module is the reference its grounding is compared with.
 
 use del_core::{
     ActionKind, ActionType, AgentId, AtomId, Event, EventModel, Formula, KripkeModel, ModelBuilder,
@@ -173,17 +173,16 @@ fn survey(
     t: usize,
 ) -> EventModel {
     let open = Formula::atom(atoms.open[t]);
-    let guard = Formula::and([
-        Formula::atom(atoms.covers[i][t]),
-        Formula::not(Formula::knows_whether(agents[i], open.clone())),
-    ]);
+    let covers = Formula::atom(atoms.covers[i][t]);
+    let undecided = Formula::not(Formula::knows_whether(agents[i], open.clone()));
+    let when = |bay: Formula| Formula::and([bay, covers.clone(), undecided.clone()]);
     ActionType::new(Visibility::SemiPrivate, ActionKind::Sensing)
         .build(
             &name("survey", &[AGENTS[i], BAYS[t]]),
             vocab.clone(),
             vec![
-                Event::epistemic("e-open", Formula::and([open.clone(), guard.clone()])),
-                Event::epistemic("e-shut", Formula::and([Formula::not(open), guard])),
+                Event::epistemic("e-open", when(open.clone())),
+                Event::epistemic("e-shut", when(Formula::not(open))),
             ],
             &observers(agents, &[i], Observer::Partially),
             None,
@@ -207,14 +206,22 @@ fn share(
         Exchange::Private => (Visibility::Private, Observer::Oblivious),
     };
     let verb = if shut { "share-shut" } else { "share-open" };
+    let (knows, doubts) = if shut {
+        ("e-knows-shut", "e-doubts-shut")
+    } else {
+        ("e-knows-open", "e-doubts-open")
+    };
+    // A private announcement's only alternative to what is said is `nil`, which the action
+    // type adds; a semi-private one also has the event that it was not so.
+    let mut events = vec![Event::epistemic(knows, announced.clone())];
+    if exchange == Exchange::SemiPrivate {
+        events.push(Event::epistemic(doubts, Formula::not(announced)));
+    }
     ActionType::new(visibility, ActionKind::Announcement)
         .build(
             &name(verb, &[AGENTS[i], AGENTS[j], BAYS[t]]),
             vocab.clone(),
-            vec![
-                Event::epistemic("e-pos", announced.clone()),
-                Event::epistemic("e-neg", Formula::not(announced)),
-            ],
+            events,
             &observers(agents, &[i, j], bystanders),
             None,
         )
