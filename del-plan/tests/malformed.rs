@@ -1,6 +1,7 @@
 //! Malformed EPDDL inputs: each case breaks a small valid task in one place and checks the
 //! kind and exact `line:col` of the diagnostic, and that nothing panics.
 
+use del_plan::epddl::ground::ground;
 use del_plan::epddl::{load_task, Diagnostic, DiagnosticKind as K, Severity, SourceMap};
 
 const DOMAIN: &str = "\
@@ -754,4 +755,77 @@ fn missing_relation_is_a_warning() {
     assert!(!relation[0].is_error());
     assert!(relation[0].message().contains("`B`"));
     assert_eq!(relation[0].line_col(), (6, 5));
+}
+
+// ---- grounding ----
+
+#[test]
+fn non_fact_in_a_parameter_condition() {
+    let text = edit(
+        DOMAIN,
+        ":parameters (?i - agent ?r - room)\n    :action-type",
+        ":parameters (?i - agent ?r - room | (lit ?r))\n    :action-type",
+    );
+    let text = edit(&text, ":typing", ":typing :list-comprehensions");
+    domain_error(&text, K::NonStaticCondition, 12, 42);
+}
+
+/// Loads the task, which must check without errors, and returns the grounding error.
+fn ground_error(domain: &str, problem: &str) -> Diagnostic {
+    let mut sources = SourceMap::new();
+    let d = sources.add("domain.epddl", domain);
+    let p = sources.add("problem.epddl", problem);
+    let (loaded, diagnostics) = load_task(&mut sources, d, Some(p), &[]);
+    assert!(
+        diagnostics.iter().all(|d| !d.is_error()),
+        "{diagnostics:#?}"
+    );
+    match ground(&loaded.unwrap()) {
+        Ok(g) => panic!(
+            "grounding must fail, but gave {} worlds",
+            g.initial.num_worlds()
+        ),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn inconsistent_initial_theory() {
+    let problem = edit(
+        PROBLEM,
+        "([C. All] (at A r1))",
+        "([C. All] (at A r1)) ([C. All] (not (at A r1)))",
+    );
+    let e = ground_error(DOMAIN, &problem);
+    assert_eq!(
+        (e.kind(), e.line_col()),
+        (K::InconsistentInitialState, (6, 4))
+    );
+    assert!(e.message().contains("no world"), "{}", e.message());
+}
+
+#[test]
+fn initial_theory_without_designated_world() {
+    let problem = edit(PROBLEM, "(:and (at A r1)", "(:and (not (at A r1))");
+    let e = ground_error(DOMAIN, &problem);
+    assert_eq!(
+        (e.kind(), e.line_col()),
+        (K::InconsistentInitialState, (6, 4))
+    );
+    assert!(
+        e.message().contains("no designated world"),
+        "{}",
+        e.message()
+    );
+}
+
+#[test]
+fn agent_without_observability_when_grounding() {
+    let text = edit(DOMAIN, "(default Fully)", "(?i Fully)");
+    let e = ground_error(&text, PROBLEM);
+    assert_eq!(
+        (e.kind(), e.line_col()),
+        (K::ObservabilityConflict, (11, 12))
+    );
+    assert!(e.message().contains("`B`"), "{}", e.message());
 }

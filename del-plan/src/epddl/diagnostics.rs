@@ -93,7 +93,7 @@ pub enum DiagnosticKind {
     /// condition).
     ModalityNotAllowed,
     /// A list-comprehension condition that cannot be decided when grounding: it uses a
-    /// predicate that is not a fact.
+    /// predicate that is not a fact (or a modality).
     NonStaticCondition,
     /// An initial state with no world, or no designated world, or too many valuations to
     /// enumerate.

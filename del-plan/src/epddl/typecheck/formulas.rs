@@ -156,7 +156,24 @@ impl<'t> Checker<'t> {
         let span = formula.span;
         match &formula.kind {
             FormulaKind::True | FormulaKind::False => {}
-            FormulaKind::Atom(atom) => self.check_atom(atom),
+            FormulaKind::Atom(atom) => {
+                self.check_atom(atom);
+                let is_fact = self
+                    .predicates
+                    .get(atom.predicate.text.as_str())
+                    .is_none_or(|p| p.is_fact);
+                if role == FormulaRole::ListFormula && !is_fact {
+                    self.error(
+                        DiagnosticKind::NonStaticCondition,
+                        atom.predicate.span,
+                        format!(
+                            "`{}` is not a fact: a list-comprehension condition may only use \
+                             facts and equality, which grounding decides",
+                            atom.predicate.text
+                        ),
+                    );
+                }
+            }
             FormulaKind::Eq(a, b) | FormulaKind::Neq(a, b) => {
                 self.require(span, ":equality", "equality");
                 for term in [a, b] {
