@@ -61,13 +61,15 @@ impl<'m> Domain<'m> {
                 format!("{width} x {height}"),
             ));
         }
-        Ok(Self {
+        let d = Self {
             width,
             height,
             model: None,
             num_worlds: None,
             atoms: FxHashMap::default(),
-        })
+        };
+        d.check_index_range(1)?;
+        Ok(d)
     }
 
     /// A domain over the worlds of `model`.
@@ -88,7 +90,10 @@ impl<'m> Domain<'m> {
     }
 
     fn check_index_range(&self, worlds: usize) -> Result<(), MuError> {
-        let padded = (self.width + 2).div_ceil(64) * 64 * (self.height + 2);
+        let padded = (self.width + 2)
+            .div_ceil(64)
+            .saturating_mul(64)
+            .saturating_mul(self.height + 2);
         if padded.saturating_mul(worlds) > MAX_INDEX {
             return Err(MuError::new(
                 MuErrorKind::GridSize,

@@ -129,7 +129,9 @@ impl Evaluator {
             lowered.relations,
         );
         let mut arena = vec![Planes::empty(&layout); lowered.num_vars];
-        let (region, stages, iterations) = match &lowered.root {
+        let mut root = lowered.root;
+        fold_closed(&mut root, true, &mut arena, &ctx);
+        let (region, stages, iterations) = match &root {
             Ir::Mu { var, body, .. } | Ir::CoMu { var, body, .. } => {
                 let mut stages = vec![0u32; layout.total_bits()];
                 let mut solver = Solver::new(body, Some(*var), &[*var], &mut arena, &ctx);
@@ -143,7 +145,7 @@ impl Evaluator {
                     None => solver.run(&[], &mut arena, &ctx, Some(&mut stages)).1,
                 };
                 let value = std::mem::replace(&mut arena[*var], Planes::empty(&layout));
-                let region = if matches!(lowered.root, Ir::CoMu { .. }) {
+                let region = if matches!(root, Ir::CoMu { .. }) {
                     value.complement_within(&ctx.interior)
                 } else {
                     value
@@ -203,6 +205,26 @@ impl Ctx {
 #[inline]
 fn neighbour(g: u32, offset: isize) -> u32 {
     (g as isize + offset) as u32
+}
+
+/// Replaces every closed subformula below the root by its value, computed once here, so that
+/// a fixed point that is recomputed (alternation) does not recompute what never changes.
+fn fold_closed(ir: &mut Ir, is_root: bool, arena: &mut [Planes], ctx: &Ctx) {
+    if !is_root && !matches!(ir, Ir::Const(_)) && ir.free_vars().is_empty() {
+        *ir = Ir::Const(Rc::new(evaluate_ir(ir, arena, ctx)));
+        return;
+    }
+    match ir {
+        Ir::Const(_) | Ir::Var { .. } => {}
+        Ir::Or(a, b) | Ir::And(a, b) => {
+            fold_closed(a, false, arena, ctx);
+            fold_closed(b, false, arena, ctx);
+        }
+        Ir::Dia(a) | Ir::Square(a) | Ir::RelBox(_, a) | Ir::RelDia(_, a) => {
+            fold_closed(a, false, arena, ctx);
+        }
+        Ir::Mu { body, .. } | Ir::CoMu { body, .. } => fold_closed(body, false, arena, ctx),
+    }
 }
 
 /// The value of a node that reads no live variable, with the variables it reads taken from

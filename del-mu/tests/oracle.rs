@@ -282,7 +282,7 @@ fn random_domain<'m>(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 160, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
 
     #[test]
     fn random_formulas_without_model_match_reference(seed in 1u64.., eight in any::<bool>()) {
