@@ -17,23 +17,18 @@ fn product_update(c: &mut Criterion) {
     for n in [10, 12] {
         let puzzle = muddy_children(n);
         let model = &puzzle.model;
-        let all_worlds = model
-            .with_designated(del_core::WorldSet::full(model.num_worlds()))
-            .unwrap();
         let father =
             public_announcement("father", model.vocab().clone(), puzzle.at_least_one_muddy())
                 .unwrap();
         let nobody =
             public_announcement("nobody", model.vocab().clone(), puzzle.nobody_knows()).unwrap();
-        group.bench_with_input(
-            BenchmarkId::new("baseline_clone", n),
-            &all_worlds,
-            |b, m| b.iter(|| black_box(m.clone())),
-        );
-        group.bench_with_input(BenchmarkId::new("father", n), &all_worlds, |b, m| {
+        group.bench_with_input(BenchmarkId::new("baseline_clone", n), model, |b, m| {
+            b.iter(|| black_box(m.clone()))
+        });
+        group.bench_with_input(BenchmarkId::new("father", n), model, |b, m| {
             b.iter(|| black_box(m.update(&father).unwrap()))
         });
-        let after_father = all_worlds.update(&father).unwrap().unwrap().model;
+        let after_father = model.update(&father).unwrap().unwrap().model;
         group.bench_with_input(
             BenchmarkId::new("nobody_knows", n),
             &after_father,
