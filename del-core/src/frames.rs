@@ -420,8 +420,8 @@ impl KripkeModel {
                 let holds: Vec<WorldSet> = fs.iter().map(same).collect();
                 let fails: Vec<WorldSet> = fs.iter().map(|f| complement(flip(f))).collect();
                 let mut out = WorldSet::empty(n);
-                for i in 0..fs.len() {
-                    let mut only_i = holds[i].clone();
+                for (i, holds_i) in holds.iter().enumerate() {
+                    let mut only_i = holds_i.clone();
                     for (j, fail) in fails.iter().enumerate() {
                         if j != i {
                             only_i.intersect_with(fail);

@@ -16,7 +16,7 @@ fn ground_files(domain: &str, problem: &str) -> Grounding {
     let d = sources.load(dir.join(domain)).unwrap();
     let p = sources.load(dir.join(problem)).unwrap();
     let (loaded, diagnostics) = load_task(&mut sources, d, Some(p), &[]);
-    for diagnostic in &diagnostics {
+    if let Some(diagnostic) = diagnostics.first() {
         panic!("{}", diagnostic.display(&sources));
     }
     ground(&loaded.unwrap()).unwrap_or_else(|e| panic!("{}", e.display(&sources)))
