@@ -131,8 +131,10 @@ impl Evaluator {
         let mut arena = vec![Planes::empty(&layout); lowered.num_vars];
         let mut root = lowered.root;
         fold_closed(&mut root, true, &mut arena, &ctx);
+        // Stages belong to a fixed point at the root of the formula as written (a negated μ
+        // lowers to a complemented μ too, but reports no stages).
         let (region, stages, iterations) = match &root {
-            Ir::Mu { var, body, .. } | Ir::CoMu { var, body, .. } => {
+            Ir::Mu { var, body, .. } | Ir::CoMu { var, body, .. } if formula.is_fixed_point() => {
                 let mut stages = vec![0u32; layout.total_bits()];
                 let mut solver = Solver::new(body, Some(*var), &[*var], &mut arena, &ctx);
                 let kernel = (!self.config.generic_only)

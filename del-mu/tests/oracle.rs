@@ -251,10 +251,16 @@ fn random_root(rng: &mut Rng, epistemic: bool) -> MuFormula {
     } else {
         MuFormula::and(body, MuFormula::or(guard, step))
     };
-    if rng.chance(50) {
+    let root = if rng.chance(50) {
         MuFormula::mu("Z", body)
     } else {
         MuFormula::nu("Z", body)
+    };
+    // Now and then a root that is not a fixed point itself.
+    match rng.below(10) {
+        0 => MuFormula::not(root),
+        1 => MuFormula::and(MuFormula::atom("b"), root),
+        _ => root,
     }
 }
 
@@ -351,6 +357,10 @@ fn nested_and_alternating_fixed_points_on_random_floors_match_reference() {
         "mu Z. a | K[a] <>Z | D[a,b] Z & b",
         "nu Z. c & K[b] Z & (a | <>Z)",
         "mu Z. e | b & K[a] (nu Y. Z | c & <>Y)",
+        // Roots that are not fixed points: no stages, 0 iterations.
+        "!(nu Z. a & <>Z)",
+        "b & (mu Z. a | <>Z)",
+        "!(mu Z. a | c & []Z) | K[b] e",
     ];
     let mut rng = Rng(0xDEAD_BEEF_1234_5678);
     for round in 0..12 {
