@@ -329,6 +329,8 @@ pub struct ActionDecl {
 /// A domain.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Domain {
+    /// The `(` that opens the definition (`None` only for a domain built by hand).
+    pub span: Option<Span>,
     /// The domain name.
     pub name: Option<Name>,
     /// Declared requirements.
@@ -440,6 +442,8 @@ pub struct ActionTypeDecl {
 /// An action-type library.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Library {
+    /// The `(` that opens the definition (`None` only for a library built by hand).
+    pub span: Option<Span>,
     /// The library name.
     pub name: Option<Name>,
     /// Declared requirements.
@@ -523,6 +527,8 @@ pub enum InitialState {
 /// A problem.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Problem {
+    /// The `(` that opens the definition (`None` only for a problem built by hand).
+    pub span: Option<Span>,
     /// The problem name.
     pub name: Option<Name>,
     /// The domain it belongs to.

@@ -376,7 +376,10 @@ impl<'a> Parser<'a> {
 /// broken) and every diagnostic found.
 pub fn parse_domain(sources: &SourceMap, file: FileId) -> (Option<Domain>, Vec<Diagnostic>) {
     let mut parser = Parser::new(file, sources.text(file));
-    let mut domain = Domain::default();
+    let mut domain = Domain {
+        span: Some(parser.peek().span),
+        ..Domain::default()
+    };
     let name = parser.parse_define(FileKind::Domain, |p, keyword| {
         p.parse_domain_section(keyword, &mut domain)
     });
@@ -388,7 +391,10 @@ pub fn parse_domain(sources: &SourceMap, file: FileId) -> (Option<Domain>, Vec<D
 /// Parses a problem file. See [`parse_domain`].
 pub fn parse_problem(sources: &SourceMap, file: FileId) -> (Option<Problem>, Vec<Diagnostic>) {
     let mut parser = Parser::new(file, sources.text(file));
-    let mut problem = Problem::default();
+    let mut problem = Problem {
+        span: Some(parser.peek().span),
+        ..Problem::default()
+    };
     let name = parser.parse_define(FileKind::Problem, |p, keyword| {
         p.parse_problem_section(keyword, &mut problem)
     });
@@ -400,7 +406,10 @@ pub fn parse_problem(sources: &SourceMap, file: FileId) -> (Option<Problem>, Vec
 /// Parses an action-type library file. See [`parse_domain`].
 pub fn parse_library(sources: &SourceMap, file: FileId) -> (Option<Library>, Vec<Diagnostic>) {
     let mut parser = Parser::new(file, sources.text(file));
-    let mut library = Library::default();
+    let mut library = Library {
+        span: Some(parser.peek().span),
+        ..Library::default()
+    };
     let name = parser.parse_define(FileKind::Library, |p, keyword| {
         p.parse_library_section(keyword, &mut library)
     });
