@@ -169,7 +169,21 @@ fn mask_within<S: StepCount>(
 /// As [`DistanceField::within`].
 ///
 /// # Complexity
-/// O(width × height).
+/// O(width × height): two sweeps over the columns and one over the rows.
+///
+/// # Example
+/// ```
+/// use del_grid::{Cell, GridGeometry, OccupancyGrid, Pose2, Thresholds};
+/// use del_grid::inflate::inflate;
+/// let geometry = GridGeometry::new(Pose2::default(), 0.05, 20, 20)?;
+/// let mut grid = OccupancyGrid::free(geometry);
+/// grid.set(Cell::new(10, 10), 100)?;
+/// // 0.35 m is seven cells: the disc of cells whose centres lie within seven cells.
+/// let inflated = inflate(&grid, &Thresholds::default(), 0.35)?;
+/// assert_eq!(inflated.len(), 149);
+/// assert!(inflated.contains(Cell::new(17, 10)) && !inflated.contains(Cell::new(16, 16)));
+/// # Ok::<(), del_grid::Error>(())
+/// ```
 pub fn inflate(
     grid: &OccupancyGrid,
     thresholds: &Thresholds,
