@@ -236,7 +236,8 @@ impl<'t> Planner<'t> {
         bfs::search(self.task, self.config)
     }
 
-    /// A* search for a shortest sequence (see [`best_first`] for the heuristic).
+    /// A* search for a shortest sequence. The heuristic is 0 at goal states and 1 elsewhere:
+    /// admissible and consistent for unit costs, so the sequence is a shortest one.
     ///
     /// # Errors
     ///
@@ -245,7 +246,8 @@ impl<'t> Planner<'t> {
         best_first::search(self.task, self.config, best_first::Weighting::Astar)
     }
 
-    /// Greedy best-first search for some sequence.
+    /// Greedy best-first search for some sequence, ordered by the number of top-level goal
+    /// conjuncts that fail (informative, not admissible: the sequence may not be shortest).
     ///
     /// # Errors
     ///
