@@ -426,6 +426,23 @@ fn compare_formulas_with_export(domain_dir: &str, problem: &str, export: &str) {
         for agent in g.vocab.agents() {
             let name = g.vocab.agent_name(agent);
             let conditions = pa["observability-conditions"][name].as_object().unwrap();
+            // Each of our cases holds exactly where plank's condition for that type holds.
+            if let Observability::Conditional(cases) = action.observability(agent) {
+                assert_eq!(
+                    cases.len(),
+                    conditions.len(),
+                    "{}: cases of {name}",
+                    action.name()
+                );
+                for (condition, frame) in cases {
+                    let type_name = action.frames()[frame.index()].name();
+                    same(
+                        &format!("observability {type_name} of {name} in {}", action.name()),
+                        &conditions[type_name],
+                        condition,
+                    );
+                }
+            }
             for (pw, ow) in &pairs {
                 let theirs: Vec<&String> = conditions
                     .iter()

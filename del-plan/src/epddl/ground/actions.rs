@@ -220,7 +220,7 @@ impl<'t> Grounder<'_, 't> {
         builder: &mut EventModelBuilder,
     ) -> GResult<()> {
         let num_agents = self.universe.agents.len();
-        let mut assigned: Vec<Option<Observability>> = vec![None; num_agents];
+        let mut assigned: Vec<Option<Assigned>> = vec![None; num_agents];
         let mut default = None;
         let frame = |name: &crate::epddl::ast::Name| frames[name.text.as_str()];
         self.for_each_in_list(conditions, TypeTable::AGENT, &mut |g, condition| {
@@ -233,7 +233,7 @@ impl<'t> Grounder<'_, 't> {
                     agent,
                     obs_type,
                     span,
-                } => (agent, Observability::Fixed(frame(obs_type)), *span),
+                } => (agent, Assigned::Fixed(frame(obs_type)), *span),
                 ObsCondition::IfThenElse {
                     agent,
                     branches,
@@ -244,10 +244,11 @@ impl<'t> Grounder<'_, 't> {
                     for (cond, obs_type) in branches {
                         cases.push((g.formula(cond)?, frame(obs_type)));
                     }
-                    if let Some(obs_type) = otherwise {
-                        cases.push((Formula::True, frame(obs_type)));
-                    }
-                    (agent, Observability::Conditional(cases), *span)
+                    (
+                        agent,
+                        Assigned::Branches(cases, otherwise.as_ref().map(frame)),
+                        *span,
+                    )
                 }
             };
             let entity = g.value(agent);
@@ -270,16 +271,14 @@ impl<'t> Grounder<'_, 't> {
         })?;
         for (index, observability) in assigned.into_iter().enumerate() {
             let agent = AgentId::new(index);
-            match (observability, default) {
-                // An if-then-else without `else` falls back to the default type.
-                (Some(Observability::Conditional(mut cases)), Some(d))
-                    if cases.last().is_none_or(|(c, _)| *c != Formula::True) =>
-                {
-                    cases.push((Formula::True, d));
-                    builder.observe(agent, Observability::Conditional(cases));
+            let observability = match (observability, default) {
+                (Some(Assigned::Fixed(f)), _) => Observability::Fixed(f),
+                (Some(Assigned::Branches(cases, otherwise)), _) => {
+                    // An if-then-else without `else` falls back to the default type (the type
+                    // checker made sure there is one).
+                    Observability::Conditional(exclusive_cases(cases, otherwise.or(default)))
                 }
-                (Some(o), _) => builder.observe(agent, o),
-                (None, Some(d)) => builder.observe(agent, Observability::Fixed(d)),
+                (None, Some(d)) => Observability::Fixed(d),
                 (None, None) => {
                     return Err(Diagnostic::error(
                         DiagnosticKind::ObservabilityConflict,
@@ -291,10 +290,47 @@ impl<'t> Grounder<'_, 't> {
                     )
                     .with_context(Some(format!("action `{}`", action.name.text))))
                 }
-            }
+            };
+            builder.observe(agent, observability);
         }
         Ok(())
     }
+}
+
+/// An agent's observability as the conditions give it, before the default is applied.
+#[derive(Clone, Debug, PartialEq)]
+enum Assigned {
+    Fixed(FrameId),
+    /// `if`/`else-if` branches and the `else` type.
+    Branches(Vec<(Formula, FrameId)>, Option<FrameId>),
+}
+
+/// Makes if/else-if/else branches mutually exclusive and exhaustive, as plank exports them:
+/// branch k holds when its condition does and no earlier one does; `else` when none does.
+/// del-core then picks the branch whose condition holds at every designated world (and falls
+/// back to world-by-world observation when none does).
+fn exclusive_cases(
+    branches: Vec<(Formula, FrameId)>,
+    otherwise: Option<FrameId>,
+) -> Vec<(Formula, FrameId)> {
+    let mut earlier: Vec<Formula> = Vec::new();
+    let mut cases = Vec::with_capacity(branches.len() + 1);
+    for (condition, frame) in branches {
+        let guard = if earlier.is_empty() {
+            condition.clone()
+        } else {
+            Formula::and([
+                Formula::not(Formula::or(earlier.clone())),
+                condition.clone(),
+            ])
+        };
+        cases.push((guard, frame));
+        earlier.push(condition);
+    }
+    if let Some(frame) = otherwise {
+        cases.push((Formula::not(Formula::or(earlier)), frame));
+    }
+    cases
 }
 
 fn build(builder: EventModelBuilder, action: &ActionDecl) -> GResult<EventModel> {
