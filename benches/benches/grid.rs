@@ -1,11 +1,12 @@
 //! Benchmarks of del-grid on a 310 × 510 floor grid, each group against a single-pass baseline.
 //!
 //! Groups: inflation (0.35 m, by the exact distance transform bounded at the radius, and the
-//! full unbounded transform for comparison), fusion of two maps into a
-//! knowledge map, integration of a 360-beam scan, and the reading of a bay's corridor. Each
-//! group also times one pass over the grid that counts occupied cells, and after the criterion
-//! run the ratios to that baseline are printed (timed again here, the median of a few runs, so
-//! that they come from the same process and machine state).
+//! full unbounded transform for comparison), fusion of two maps into a knowledge map,
+//! integration of a 360-beam scan, and the reading of a bay's corridor. Each group also times
+//! one pass over the grid that counts occupied cells; the inflation group also times the same
+//! pass written to vectorise. After the criterion run the ratios to both are printed (timed
+//! again here, the median of a few runs, so that they come from the same process and machine
+//! state).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -82,9 +83,18 @@ fn scan() -> LaserScan {
     LaserScan::new(0.0, increment, 0.1, 3.5, ranges.collect()).expect("valid scan")
 }
 
-/// The baseline: one pass over the grid.
+/// The baseline: one pass over the grid, as plainly written (the compiler keeps it scalar).
 fn count_occupied(grid: &OccupancyGrid) -> usize {
     grid.data().iter().filter(|&&v| v >= 65).count()
+}
+
+/// The same pass written so that it vectorises: byte sums over short chunks. It shows how far
+/// the plain pass is from the memory bandwidth.
+fn count_occupied_vectorised(grid: &OccupancyGrid) -> usize {
+    grid.data()
+        .chunks(128)
+        .map(|chunk| usize::from(chunk.iter().map(|&v| u8::from(v >= 65)).sum::<u8>()))
+        .sum()
 }
 
 fn knowledge_with_own(own: &OccupancyGrid) -> KnowledgeMap {
@@ -104,9 +114,13 @@ fn benchmarks(c: &mut Criterion) {
     let scan = scan();
     let pose = Pose2::new(0.0, -6.0, 1.2);
 
+    assert_eq!(count_occupied(&map), count_occupied_vectorised(&map));
     let mut group = c.benchmark_group("grid/inflation");
     group.bench_function("baseline: count occupied", |b| {
         b.iter(|| count_occupied(black_box(&map)))
+    });
+    group.bench_function("baseline: count occupied, vectorised", |b| {
+        b.iter(|| count_occupied_vectorised(black_box(&map)))
     });
     group.bench_function("inflate 0.35 m", |b| {
         b.iter(|| inflate(black_box(&map), &thresholds, 0.35).expect("valid radius"))
@@ -180,6 +194,7 @@ fn report_ratios() {
     let pose = Pose2::new(0.0, -6.0, 1.2);
     let runs = 31;
     let baseline = median_seconds(runs, || count_occupied(&map));
+    let vectorised = median_seconds(runs, || count_occupied_vectorised(&map));
     let inflation = median_seconds(runs, || inflate(&map, &thresholds, 0.35));
     let field = median_seconds(runs, || DistanceField::of_occupied(&map, &thresholds));
     let fusion = {
@@ -202,9 +217,11 @@ fn report_ratios() {
     });
     let reading = median_seconds(runs, || corridor.read(&map, &thresholds));
     println!(
-        "\ndel-grid on 310 x 510 ({} cells); baseline (count occupied, one pass): {:.1} us",
+        "\ndel-grid on 310 x 510 ({} cells); baseline (count occupied, one pass): {:.1} us \
+         (vectorised: {:.1} us)",
         map.data().len(),
-        baseline * 1e6
+        baseline * 1e6,
+        vectorised * 1e6
     );
     for (name, seconds) in [
         ("inflate 0.35 m", inflation),
@@ -214,9 +231,10 @@ fn report_ratios() {
         ("read the corridor", reading),
     ] {
         println!(
-            "  {name:<45} {:>9.1} us  = {:>6.2} x baseline",
+            "  {name:<30} {:>9.1} us  = {:>6.2} x baseline  = {:>7.1} x vectorised",
             seconds * 1e6,
-            seconds / baseline
+            seconds / baseline,
+            seconds / vectorised
         );
     }
 }
