@@ -94,6 +94,31 @@ pub struct Grounding {
 
 /// Grounds a loaded task that has a problem and no errors.
 ///
+/// # Example
+///
+/// ```
+/// use del_plan::epddl::{ground::ground, load_task, SourceMap};
+/// let mut sources = SourceMap::new();
+/// let d = sources.add("d.epddl", "(define (domain d)
+///     (:requirements :partial-observability :ontic-actions)
+///     (:action-type-libraries basic)
+///     (:predicates (lit ?x - object))
+///     (:event e-on :parameters (?x - object) :effects (lit ?x))
+///     (:action on :parameters (?x - object)
+///         :action-type (public-ontic (e-on ?x)) :observability-conditions (default Fully)))");
+/// let p = sources.add("p.epddl", "(define (problem q) (:domain d)
+///     (:requirements :finitary-S5-theories)
+///     (:objects l1 l2) (:agents A)
+///     (:init ([C. All] (not (lit l1)))) (:goal (lit l1)))");
+/// let (loaded, diagnostics) = load_task(&mut sources, d, Some(p), &[]);
+/// assert!(diagnostics.is_empty(), "{diagnostics:?}");
+/// let g = ground(&loaded.unwrap()).unwrap();
+/// assert_eq!((g.vocab.num_atoms(), g.actions.len()), (2, 2));
+/// // `lit l2` is never mentioned, so it takes both values: two worlds, both designated.
+/// assert_eq!(g.initial.num_worlds(), 2);
+/// assert!(g.initial.update(&g.actions[0]).unwrap().unwrap().model.satisfies(&g.goal).unwrap());
+/// ```
+///
 /// # Errors
 ///
 /// A diagnostic when the task has errors or no problem, when a list-comprehension condition
