@@ -26,6 +26,14 @@ pub(crate) trait StepCount: Copy + Ord + Send + Sync + 'static {
     fn next(self) -> Self;
     /// The count as an integer.
     fn get(self) -> i64;
+    /// The first position at or after `from` whose count is not [`StepCount::FAR`], or
+    /// `steps.len()`.
+    fn next_near(steps: &[Self], from: usize) -> usize {
+        steps[from..]
+            .iter()
+            .position(|&s| s != Self::FAR)
+            .map_or(steps.len(), |k| from + k)
+    }
 }
 
 impl StepCount for u8 {
@@ -36,6 +44,20 @@ impl StepCount for u8 {
     }
     fn get(self) -> i64 {
         i64::from(self)
+    }
+    /// Most of a row is far from every obstacle: skip it eight counts at a time.
+    fn next_near(steps: &[u8], from: usize) -> usize {
+        let mut at = from;
+        while let Some(word) = steps.get(at..at + 8) {
+            if word != [u8::MAX; 8] {
+                break;
+            }
+            at += 8;
+        }
+        steps[at..]
+            .iter()
+            .position(|&s| s != u8::MAX)
+            .map_or(steps.len(), |k| at + k)
     }
 }
 
@@ -100,11 +122,10 @@ impl LowerEnvelope {
     pub(crate) fn build<S: StepCount>(&mut self, steps: &[S]) -> bool {
         self.apexes.clear();
         self.boundaries.clear();
-        for (q, &s) in steps.iter().enumerate() {
-            if s == S::FAR {
-                continue;
-            }
-            let q = q as i64;
+        let mut next = S::next_near(steps, 0);
+        while next < steps.len() {
+            let (q, s) = (next as i64, steps[next]);
+            next = S::next_near(steps, next + 1);
             let fq = s.get() * s.get();
             // Pop parabolas that the new one hides entirely.
             while let Some(&(v, fv)) = self.apexes.last() {
