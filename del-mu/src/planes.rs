@@ -156,6 +156,22 @@ impl Planes {
         new
     }
 
+    /// The fraction of words that are neither all zeros nor all ones.
+    pub fn mixed_word_fraction(&self) -> f64 {
+        let mixed = self
+            .words
+            .iter()
+            .filter(|&&w| w != 0 && w != u64::MAX)
+            .count();
+        mixed as f64 / self.words.len().max(1) as f64
+    }
+
+    /// Adds `g` if `condition`, without a branch.
+    #[inline]
+    pub fn insert_if(&mut self, g: u32, condition: bool) {
+        self.words[(g >> 6) as usize] |= u64::from(condition) << (g & 63);
+    }
+
     /// `within \ self`: the complement inside the interior, so the border stays zero.
     pub fn complement_within(&self, within: &Planes) -> Planes {
         Planes {
