@@ -39,6 +39,7 @@ mod grid;
 mod lower;
 pub mod parse;
 mod planes;
+mod reach;
 pub mod reference;
 mod result;
 mod route;
