@@ -243,5 +243,9 @@ fn main() {
     let mut criterion = Criterion::default().configure_from_args();
     benchmarks(&mut criterion);
     criterion.final_summary();
-    report_ratios();
+    // `cargo bench` passes `--bench`; under `cargo test` the benchmarks only check that they run,
+    // and the ratios, which need an optimised build, are not worth timing.
+    if std::env::args().any(|arg| arg == "--bench") {
+        report_ratios();
+    }
 }
