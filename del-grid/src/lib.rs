@@ -8,7 +8,8 @@
 //!   comparison tolerant to float32 resolutions.
 //! - [`OccupancyGrid`] (ROS values: −1 unknown, 0..=100) read through [`Thresholds`]
 //!   (map_saver's 0.65 / 0.196), and [`LogOddsGrid`] for mapping.
-//! - [`mapfile`]: nav2 map_server / map_saver PGM + YAML files, read and written.
+//! - [`mapfile`]: nav2 map_server / map_saver files (YAML with a PGM or PNG image), read and
+//!   written atomically.
 //! - [`ray`] and [`scan`]: grid traversal and laser scan integration.
 //! - [`inflate`]: exact Euclidean distance transform, inflation and nav2-style costs.
 //! - [`resample`]: one grid onto another geometry.
