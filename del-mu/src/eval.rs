@@ -435,26 +435,40 @@ impl<'ir> Solver<'ir> {
         let own = self.own.expect("run is for fixed points");
         let root = self.nodes.len() - 1;
         let mut live: Vec<(usize, Vec<u32>)> = outer.to_vec();
+        live.push((own, Vec::new()));
+        let own_slot = live.len() - 1;
+        // Only an inner fixed point reports what it gained; the root records stages instead.
+        let report = stages.is_none();
         let mut gained = Vec::new();
         let mut rounds = 0;
         loop {
             let first = !self.started;
             self.started = true;
             self.pass(&live, first, arena, ctx);
-            let frontier = std::mem::take(&mut self.deltas[root]);
+            // The new frontier becomes the own variable's delta, and the old delta's buffer
+            // is handed back to the root node so that no round allocates.
+            let mut frontier = std::mem::take(&mut live[own_slot].1);
+            std::mem::swap(&mut frontier, &mut self.deltas[root]);
             if frontier.is_empty() {
                 return (gained, rounds);
             }
             rounds += 1;
             for &g in &frontier {
                 arena[own].insert(g);
-                if let Some(stages) = stages.as_deref_mut() {
+            }
+            if let Some(stages) = stages.as_deref_mut() {
+                for &g in &frontier {
                     stages[g as usize] = rounds as u32;
                 }
             }
-            gained.extend_from_slice(&frontier);
-            live.clear();
-            live.push((own, frontier));
+            if report {
+                gained.extend_from_slice(&frontier);
+            }
+            // The outer deltas were consumed by the first pass.
+            for (_, delta) in &mut live[..own_slot] {
+                delta.clear();
+            }
+            live[own_slot].1 = frontier;
         }
     }
 
