@@ -205,3 +205,46 @@ fn too_deep_formulas_are_rejected() {
         (MuErrorKind::TooDeep, MuErrorKind::TooDeep)
     );
 }
+
+#[test]
+fn formulas_at_the_depth_limit_evaluate_without_overflowing_the_stack() {
+    let d = domain();
+    // 120 nested least fixed points, each reading all the enclosing variables.
+    let mut body = MuFormula::atom("a");
+    for i in (0..120).rev() {
+        let var = format!("X{i}");
+        body = MuFormula::mu(
+            &var,
+            MuFormula::or(body, MuFormula::diamond(MuFormula::var(&var))),
+        );
+    }
+    assert!(body.depth() <= del_mu::MAX_DEPTH);
+    let fast = Evaluator::default().evaluate(&body, &d).unwrap();
+    assert_eq!(fast.count(0), 12);
+    // Alternating fixed points 40 deep.
+    let mut alt = MuFormula::var("X0");
+    for i in (0..40).rev() {
+        let var = format!("X{i}");
+        let step = MuFormula::and(
+            MuFormula::atom("a"),
+            MuFormula::diamond(MuFormula::var(&var)),
+        );
+        alt = if i % 2 == 0 {
+            MuFormula::mu(
+                &var,
+                MuFormula::or(step, if i == 39 { MuFormula::True } else { alt }),
+            )
+        } else {
+            MuFormula::nu(&var, MuFormula::or(step, alt))
+        };
+    }
+    assert!(Evaluator::default().evaluate(&alt, &d).is_ok());
+    // A chain of 250 modalities.
+    let mut chain = MuFormula::atom("a");
+    for _ in 0..250 {
+        chain = MuFormula::diamond(chain);
+    }
+    let fast = Evaluator::default().evaluate(&chain, &d).unwrap();
+    let slow = reference::evaluate(&chain, &d, &Config::new()).unwrap();
+    assert_eq!(fast, slow);
+}
