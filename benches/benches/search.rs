@@ -1,0 +1,127 @@
+//! Planner benchmarks: AO* on the report's pass-through problem, and breadth-first search on
+//! the corpus problems it solves quickly.
+//!
+//! The baseline, measured in the same run, is one expansion of the initial state (every
+//! action applied, split into outcomes and put in canonical form): a planner's time divided
+//! by it is the number of expansions' worth of work it did.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use del_plan::epddl::ground::ground;
+use del_plan::epddl::{load_task, SourceMap};
+use del_plan::ground_task::GroundTask;
+use del_plan::search::{Planner, PlannerConfig, Semantics, StateSpace};
+use pass_through::domain::{Exchange, PassThrough};
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+
+fn corpus() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/epddl")
+}
+
+fn load(domain: &Path, problem: &Path, library: Option<&Path>) -> GroundTask {
+    let mut sources = SourceMap::new();
+    let d = sources.load(domain).expect("domain file");
+    let p = sources.load(problem).expect("problem file");
+    let libraries: Vec<_> = library
+        .into_iter()
+        .map(|l| sources.load(l).expect("library file"))
+        .collect();
+    let (loaded, diagnostics) = load_task(&mut sources, d, Some(p), &libraries);
+    let loaded = loaded.unwrap_or_else(|| {
+        panic!(
+            "{:?}",
+            diagnostics.first().map(|d| d.display(&sources).to_string())
+        )
+    });
+    ground(&loaded)
+        .unwrap_or_else(|e| panic!("{}", e.display(&sources)))
+        .into()
+}
+
+/// One expansion of the initial state: the unit of work the planners' times are read in.
+fn expand_initial(task: &GroundTask) -> usize {
+    let mut space = StateSpace::new(task, PlannerConfig::new());
+    (0..task.actions.len())
+        .filter_map(|a| space.apply(0, a, true).expect("well-formed task"))
+        .count()
+}
+
+fn pass_through(c: &mut Criterion) {
+    let mut group = c.benchmark_group("search/pass-through");
+    let domain = PassThrough::new(Exchange::SemiPrivate);
+    let task = GroundTask::new(
+        "pass-through",
+        "report",
+        domain.initial().clone(),
+        domain.actions().to_vec(),
+        domain.goal(),
+    );
+    group.bench_function("baseline_one_expansion", |b| {
+        b.iter(|| black_box(expand_initial(&task)))
+    });
+    group.bench_function("aostar_strict", |b| {
+        b.iter(|| black_box(Planner::new(&task, PlannerConfig::new()).aostar().unwrap()))
+    });
+    let private = PassThrough::new(Exchange::Private);
+    let private = GroundTask::new(
+        "pass-through",
+        "private",
+        private.initial().clone(),
+        private.actions().to_vec(),
+        private.goal(),
+    );
+    group.bench_function("aostar_private_lenient", |b| {
+        let config = PlannerConfig::new().with_semantics(Semantics::Lenient);
+        b.iter(|| black_box(Planner::new(&private, config).aostar().unwrap()))
+    });
+    group.finish();
+}
+
+fn corpus_bfs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("search/corpus-bfs");
+    group.sample_size(10);
+    let library = corpus().join("libraries/intermediate.epddl");
+    let problems = [
+        (
+            "Active-Muddy-Child/amc.epddl",
+            "Active-Muddy-Child/instances/problem_1.epddl",
+        ),
+        (
+            "Blocks-World/bw.epddl",
+            "Blocks-World/instances/problem_1.epddl",
+        ),
+        (
+            "Coin-in-the-Box/cb.epddl",
+            "Coin-in-the-Box/instances/problem_4.epddl",
+        ),
+        (
+            "Collaboration-through-Communication/cc.epddl",
+            "Collaboration-through-Communication/instances/cc_2_2_3/problem_4.epddl",
+        ),
+        (
+            "Consecutive-Numbers/cn.epddl",
+            "Consecutive-Numbers/instances/cn5.epddl",
+        ),
+        ("Grapevine/gra.epddl", "Grapevine/instances/problem_1.epddl"),
+        (
+            "N-Consecutive-Numbers/ncn.epddl",
+            "N-Consecutive-Numbers/instances/ncn-1.epddl",
+        ),
+    ];
+    for (domain, problem) in problems {
+        let dir = corpus().join("domains");
+        let task = load(&dir.join(domain), &dir.join(problem), Some(&library));
+        let name = problem.split('/').next().unwrap_or(problem);
+        let config = PlannerConfig::new().with_semantics(Semantics::Lenient);
+        group.bench_function(format!("{name}/baseline_one_expansion"), |b| {
+            b.iter(|| black_box(expand_initial(&task)))
+        });
+        group.bench_function(format!("{name}/bfs_lenient"), |b| {
+            b.iter(|| black_box(Planner::new(&task, config).bfs().unwrap()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, pass_through, corpus_bfs);
+criterion_main!(benches);
