@@ -38,8 +38,21 @@ pub fn load(files: &TaskFiles) -> Result<Loaded, String> {
     }
 }
 
-/// Loads and grounds the files.
+/// Loads and grounds the files, warning about agents that consider no world possible in the
+/// initial state (they know everything there, vacuously).
 pub fn load_and_ground(files: &TaskFiles) -> Result<Grounding, String> {
     let loaded = load(files)?;
-    ground(&loaded.task).map_err(|d| d.display(&loaded.sources).to_string())
+    let grounding = ground(&loaded.task).map_err(|d| d.display(&loaded.sources).to_string())?;
+    let initial = &grounding.initial;
+    for empty in initial.vacuity_audit() {
+        eprintln!(
+            "{}: warning: in the initial state, {} considers no world possible at {}{} (every knowledge formula about {} holds there vacuously)",
+            files.problem.display(),
+            grounding.vocab.agent_name(empty.agent),
+            initial.world_name(empty.world),
+            if empty.designated { ", a designated world" } else { "" },
+            grounding.vocab.agent_name(empty.agent),
+        );
+    }
+    Ok(grounding)
 }

@@ -1,0 +1,292 @@
+//! The `delkit` command line: exit status 0 on success, 1 for an invalid specification or
+//! plan, 2 for bad usage; JSON outputs with the documented keys; messages on stderr.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn pass_through(file: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/pass-through/epddl")
+        .join(file)
+}
+
+fn corpus(file: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/epddl")
+        .join(file)
+}
+
+fn delkit(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_delkit"))
+        .args(args)
+        .output()
+        .expect("delkit runs")
+}
+
+fn with_task(command: &str, domain: &Path, problem: &Path, rest: &[&str]) -> Output {
+    let (d, p) = (domain.to_str().unwrap(), problem.to_str().unwrap());
+    let mut args = vec![command, "-d", d, "-p", p];
+    args.extend_from_slice(rest);
+    delkit(&args)
+}
+
+fn json(output: &Output) -> Value {
+    serde_json::from_slice(&output.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&output.stdout)))
+}
+
+#[test]
+fn ground_json_reports_the_reports_counts() {
+    let out = with_task(
+        "ground",
+        &pass_through("domain.epddl"),
+        &pass_through("problem.epddl"),
+        &["--json"],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&out);
+    assert_eq!(
+        (
+            v["atoms"].as_u64(),
+            v["actions"].as_u64(),
+            v["agents"].as_u64()
+        ),
+        (Some(16), Some(72), Some(3))
+    );
+    assert_eq!(v["atom_names"].as_array().unwrap().len(), 16);
+    assert_eq!(
+        v["agent_names"],
+        serde_json::json!(["carrier", "east", "west"])
+    );
+    assert!(v["action_names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|a| a == "share-shut_east_carrier_t3"));
+}
+
+#[test]
+fn plan_json_is_figure_1() {
+    let out = with_task(
+        "plan",
+        &pass_through("domain.epddl"),
+        &pass_through("problem.epddl"),
+        &["--json"],
+    );
+    assert_eq!(out.status.code(), Some(0));
+    let v = json(&out);
+    assert_eq!(v["solved"], true);
+    assert_eq!(v["strategy"], "aostar");
+    let stats = &v["stats"];
+    assert_eq!(
+        (
+            stats["nodes"].as_u64(),
+            stats["depth"].as_u64(),
+            stats["leaves"].as_u64()
+        ),
+        (Some(9), Some(5), Some(3))
+    );
+    for key in ["expansions", "generations", "millis"] {
+        assert!(stats[key].is_u64(), "{key}");
+    }
+}
+
+#[test]
+fn sequential_plan_on_the_corpus() {
+    let out = with_task(
+        "plan",
+        &corpus("domains/Coin-in-the-Box/cb.epddl"),
+        &corpus("domains/Coin-in-the-Box/instances/problem_4.epddl"),
+        &["--strategy", "bfs", "--lenient", "--json"],
+    );
+    assert_eq!(out.status.code(), Some(0));
+    let v = json(&out);
+    assert_eq!(v["stats"]["depth"], 6, "{v}");
+    assert_eq!(v["policy"].as_array().unwrap().len(), 6);
+}
+
+#[test]
+fn validate_refuses_the_section_5_exploit_in_strict_mode_only() {
+    let (d, p) = (
+        pass_through("domain-private.epddl"),
+        pass_through("problem-private.epddl"),
+    );
+    let plan = [
+        "survey_east_t3:e-shut",
+        "share-shut_east_west_t3",
+        "share-shut_west_carrier_t3",
+        "cross_carrier_t1",
+    ];
+    let mut args = vec!["-a"];
+    args.extend_from_slice(&plan);
+    args.push("--json");
+    let strict = with_task("validate", &d, &p, &args);
+    assert_eq!(strict.status.code(), Some(1));
+    let v = json(&strict);
+    assert_eq!(v["valid"], false);
+    assert_eq!(v["vacuous"][0]["step"], 4);
+    assert_eq!(v["vacuous"][0]["agent"], "carrier");
+    assert_eq!(v["vacuous"][0]["action"], "cross_carrier_t1");
+    args.push("--lenient");
+    let lenient = with_task("validate", &d, &p, &args);
+    assert_eq!(lenient.status.code(), Some(0));
+    assert_eq!(json(&lenient)["valid"], true);
+    // Plain output: `true`/`false` first, then the reason, as plank prints it.
+    let plain = with_task(
+        "validate",
+        &d,
+        &p,
+        &[
+            "-a",
+            "survey_east_t3:e-shut",
+            "share-shut_east_west_t3",
+            "share-shut_west_carrier_t3",
+            "cross_carrier_t1",
+        ],
+    );
+    let text = String::from_utf8_lossy(&plain.stdout);
+    assert!(
+        text.starts_with("false\n") && text.contains("carrier"),
+        "{text}"
+    );
+}
+
+#[test]
+fn trace_json_is_table_2() {
+    let out = with_task(
+        "trace",
+        &pass_through("domain.epddl"),
+        &pass_through("problem.epddl"),
+        &[
+            "-a",
+            "survey_east_t3:e-shut",
+            "share-shut_east_carrier_t3",
+            "survey_west_t1:e-shut",
+            "share-shut_west_carrier_t1",
+            "cross_carrier_t2",
+            "--family",
+            "open",
+            "--group",
+            "west,east",
+            "--json",
+        ],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows = json(&out)["rows"].as_array().unwrap().clone();
+    let summary: Vec<(u64, u64, Value, Value, Value, Value)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r["worlds"].as_u64().unwrap(),
+                r["designated"].as_u64().unwrap(),
+                r["agents"]["west"].clone(),
+                r["agents"]["east"].clone(),
+                r["agents"]["carrier"].clone(),
+                r["groups"]["west+east"].clone(),
+            )
+        })
+        .collect();
+    let s = |v: &[&str]| serde_json::json!(v);
+    let all = s(&["t1", "t2", "t3"]);
+    assert_eq!(
+        summary[0],
+        (3, 3, all.clone(), all.clone(), all.clone(), all.clone())
+    );
+    assert_eq!(
+        summary[3],
+        (
+            3,
+            1,
+            s(&["t2", "t3"]),
+            s(&["t1", "t2"]),
+            s(&["t1", "t2"]),
+            s(&["t2"])
+        )
+    );
+    assert_eq!(
+        summary[5],
+        (1, 1, s(&["t2"]), s(&["t2"]), s(&["t2"]), s(&["t2"]))
+    );
+    assert_eq!(rows[1]["after"], "survey_east_t3 → e-shut");
+}
+
+#[test]
+fn bad_input_exit_statuses() {
+    let (d, p) = (pass_through("domain.epddl"), pass_through("problem.epddl"));
+    // Bad usage: 2.
+    assert_eq!(delkit(&["plan"]).status.code(), Some(2));
+    assert_eq!(delkit(&["frobnicate"]).status.code(), Some(2));
+    assert_eq!(
+        with_task("plan", &d, &p, &["--strategy", "dfs"])
+            .status
+            .code(),
+        Some(2)
+    );
+    // Invalid specification or plan: 1, with the culprit named on stderr.
+    let missing = with_task("ground", &d, Path::new("/nonexistent/problem.epddl"), &[]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent/problem.epddl"));
+    let unknown = with_task("validate", &d, &p, &["-a", "teleport_carrier"]);
+    assert_eq!(unknown.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("teleport_carrier"));
+    let bad_event = with_task(
+        "trace",
+        &d,
+        &p,
+        &["-a", "survey_east_t3:e-maybe", "--family", "open"],
+    );
+    assert_eq!(bad_event.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad_event.stderr).contains("e-maybe"));
+    let bad_group = with_task(
+        "trace",
+        &d,
+        &p,
+        &[
+            "-a",
+            "survey_east_t3",
+            "--family",
+            "open",
+            "--group",
+            "west,nobody",
+        ],
+    );
+    assert_eq!(bad_group.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad_group.stderr).contains("nobody"));
+    // A policy of another problem.
+    let dir = std::env::temp_dir().join(format!("delkit-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let foreign = dir.join("foreign.json");
+    std::fs::write(&foreign, r#"{"root":0,"nodes":[{"action":"open_A","sensing":false,"branches":[{"event":null,"next":null}]}]}"#).unwrap();
+    let out = with_task("validate", &d, &p, &["--policy", foreign.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("open_A"));
+    std::fs::write(&foreign, "not json").unwrap();
+    assert_eq!(
+        with_task("validate", &d, &p, &["--policy", foreign.to_str().unwrap()])
+            .status
+            .code(),
+        Some(1)
+    );
+    // A malformed domain: 1, with file:line:col.
+    let broken = dir.join("broken.epddl");
+    std::fs::write(&broken, "(define (domain broken)\n  (:predicates (p)\n").unwrap();
+    let out = with_task("parse", &broken, &p, &[]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("broken.epddl:"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
