@@ -72,6 +72,30 @@ fn ground_json_reports_the_reports_counts() {
 }
 
 #[test]
+fn ground_counts_atoms_as_plank_does_facts_included() {
+    let library = corpus("libraries/intermediate.epddl");
+    let out = with_task(
+        "ground",
+        &corpus("domains/Selective-Communication/sc.epddl"),
+        &corpus("domains/Selective-Communication/instances/problem_1.epddl"),
+        &["-l", library.to_str().unwrap(), "--json"],
+    );
+    assert_eq!(out.status.code(), Some(0));
+    let v = json(&out);
+    assert_eq!(
+        (
+            v["atoms"].as_u64(),
+            v["actions"].as_u64(),
+            v["agents"].as_u64()
+        ),
+        (Some(104), Some(20), Some(5))
+    );
+    assert_eq!(v["facts"], 48);
+    // The corpus problem leaves agent B without a relation: the CLI says so.
+    assert!(String::from_utf8_lossy(&out.stderr).contains("B considers no world possible"));
+}
+
+#[test]
 fn plan_json_is_figure_1() {
     let out = with_task(
         "plan",

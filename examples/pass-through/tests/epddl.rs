@@ -24,7 +24,7 @@ fn ground_files(domain: &str, problem: &str) -> Grounding {
 
 fn same_as_api(g: &Grounding, exchange: Exchange) {
     let api = PassThrough::new(exchange);
-    let atoms = g.is_fact.iter().filter(|f| !**f).count();
+    let atoms = g.vocab.num_atoms();
     assert_eq!((atoms, g.actions.len()), (16, 72));
     // The grounder interns the same atoms in the same order as the API, so the two initial
     // states can be compared directly.

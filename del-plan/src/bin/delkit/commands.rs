@@ -33,10 +33,10 @@ pub fn run(command: Command) -> Result<ExitCode, String> {
         }
         Command::Ground { files, json } => {
             let g = load_and_ground(&files)?;
+            // Atoms are counted as plank counts them: every ground atom, facts included.
             let atoms: Vec<String> = g
                 .vocab
                 .atoms()
-                .filter(|p| !g.is_fact[p.index()])
                 .map(|p| plank_name(&g.vocab.atom_name(p).to_string()))
                 .collect();
             let agents: Vec<&str> = g.vocab.agents().map(|a| g.vocab.agent_name(a)).collect();
