@@ -279,6 +279,8 @@ enum Node<'ir> {
     Or(usize, usize),
     And(usize, usize),
     Dia(usize),
+    /// mask ∧ ◇operand, for a constant mask.
+    MaskedDia(Rc<Planes>, usize),
     Square(usize),
     RelBox(usize, usize),
     RelDia(usize, usize),
@@ -289,6 +291,16 @@ enum Node<'ir> {
         ir: &'ir Ir,
         reads: Vec<usize>,
     },
+}
+
+/// If `a ∧ b` is a constant (reading no live variable) and a ◇, the constant and the operand
+/// of the ◇.
+fn masked_diamond<'ir>(a: &'ir Ir, b: &'ir Ir, live: &[usize]) -> Option<(&'ir Ir, &'ir Ir)> {
+    let constant = |ir: &Ir| ir.free_vars().iter().all(|v| !live.contains(v));
+    match (a, b) {
+        (mask, Ir::Dia(step)) | (Ir::Dia(step), mask) if constant(mask) => Some((mask, step)),
+        _ => None,
+    }
 }
 
 /// The semi-naive state of one body: each node's current value and new cells.
@@ -365,13 +377,23 @@ impl<'ir> Solver<'ir> {
                     );
                     Node::Or(a, b)
                 }
-                Ir::And(a, b) => {
-                    let (a, b) = (
-                        self.add(a, false, live, arena, ctx),
-                        self.add(b, false, live, arena, ctx),
-                    );
-                    Node::And(a, b)
-                }
+                Ir::And(a, b) => match masked_diamond(a, b, live) {
+                    // A ◇ under a constant is one node: the usual guarded step of a route.
+                    Some((mask, step)) => {
+                        let mask = match mask {
+                            Ir::Const(p) => p.clone(),
+                            other => Rc::new(evaluate_ir(other, arena, ctx)),
+                        };
+                        Node::MaskedDia(mask, self.add(step, false, live, arena, ctx))
+                    }
+                    None => {
+                        let (a, b) = (
+                            self.add(a, false, live, arena, ctx),
+                            self.add(b, false, live, arena, ctx),
+                        );
+                        Node::And(a, b)
+                    }
+                },
                 Ir::Dia(a) => Node::Dia(self.add(a, false, live, arena, ctx)),
                 Ir::Square(a) => Node::Square(self.add(a, false, live, arena, ctx)),
                 Ir::RelBox(r, a) => Node::RelBox(*r, self.add(a, false, live, arena, ctx)),
@@ -411,6 +433,10 @@ impl<'ir> Solver<'ir> {
         };
         if dia_of_own(step) {
             return Some((target, None));
+        }
+        if let Node::MaskedDia(mask, j) = &self.nodes[step] {
+            return matches!(self.nodes[*j], Node::Live(v) if v == own)
+                .then(|| (target, Some(mask.clone())));
         }
         let Node::And(c, d) = self.nodes[step] else {
             return None;
@@ -537,6 +563,17 @@ impl<'ir> Solver<'ir> {
                         for &o in &ctx.offsets {
                             let h = neighbour(g, o);
                             if ctx.interior.contains(h) {
+                                push(h, &mut out);
+                            }
+                        }
+                    }
+                }
+                Node::MaskedDia(mask, a) => {
+                    // The mask is inside the grid, so it also keeps moves from leaving it.
+                    for &g in &deltas[*a] {
+                        for &o in &ctx.offsets {
+                            let h = neighbour(g, o);
+                            if mask.contains(h) {
                                 push(h, &mut out);
                             }
                         }
