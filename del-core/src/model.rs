@@ -13,12 +13,31 @@ use rustc_hash::FxHashMap;
 use std::borrow::Cow;
 use std::sync::Arc;
 
-/// One agent's accessibility relation in compressed sparse row form: the successors of world
-/// `w` are `targets[offsets[w]..offsets[w + 1]]`, sorted and without repetition.
+/// One agent's accessibility relation. The successors of world `w` are always available as a
+/// sorted slice without repetition; how they are stored depends on the relation:
+///
+/// - in general, in compressed sparse rows: `targets[offsets[w]..offsets[w + 1]]`;
+/// - for an equivalence relation built from its classes (what knowledge relations of S5
+///   models are), as the members of each class in one array, so that a class of k worlds costs
+///   k entries instead of k²: a total relation over 20 000 worlds takes 80 kB, not 1.6 GB.
 #[derive(Clone, PartialEq, Eq, Hash, Debug)]
 pub struct Relation {
-    offsets: Vec<u32>,
-    targets: Vec<WorldId>,
+    repr: Repr,
+}
+
+#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+enum Repr {
+    Rows {
+        offsets: Vec<u32>,
+        targets: Vec<WorldId>,
+    },
+    Classes {
+        /// The class of each world.
+        class_of: Vec<u32>,
+        /// `members[offsets[c]..offsets[c + 1]]` is class `c`, sorted.
+        offsets: Vec<u32>,
+        members: Vec<WorldId>,
+    },
 }
 
 impl Relation {
@@ -45,13 +64,53 @@ impl Relation {
             offsets[w + 1] += offsets[w];
         }
         let targets = edges.into_iter().map(|(_, to)| to).collect();
-        Self { offsets, targets }
+        Self::from_csr(offsets, targets)
+    }
+
+    /// The equivalence relation whose classes are given by `class_of` (world `w` is related
+    /// to every world with the same class number, itself included). Class numbers need not be
+    /// dense.
+    #[must_use]
+    pub fn from_classes(class_of: &[u32]) -> Self {
+        // Renumber classes densely in order of first appearance.
+        let mut dense = rustc_hash::FxHashMap::default();
+        let class_of: Vec<u32> = class_of
+            .iter()
+            .map(|c| {
+                let next = dense.len() as u32;
+                *dense.entry(*c).or_insert(next)
+            })
+            .collect();
+        let k = dense.len();
+        let mut offsets = vec![0u32; k + 1];
+        for &c in &class_of {
+            offsets[c as usize + 1] += 1;
+        }
+        for c in 0..k {
+            offsets[c + 1] += offsets[c];
+        }
+        let mut fill = offsets.clone();
+        let mut members = vec![WorldId::new(0); class_of.len()];
+        // Worlds are visited in increasing order, so each class comes out sorted.
+        for (w, &c) in class_of.iter().enumerate() {
+            members[fill[c as usize] as usize] = WorldId::new(w);
+            fill[c as usize] += 1;
+        }
+        Self {
+            repr: Repr::Classes {
+                class_of,
+                offsets,
+                members,
+            },
+        }
     }
 
     /// Assembles a relation from compressed rows whose rows are already sorted and unique.
     pub(crate) fn from_csr(offsets: Vec<u32>, targets: Vec<WorldId>) -> Self {
         debug_assert_eq!(offsets.last().map(|&o| o as usize), Some(targets.len()));
-        Self { offsets, targets }
+        Self {
+            repr: Repr::Rows { offsets, targets },
+        }
     }
 
     /// Builds a relation from per-world successor lists that are already sorted and unique.
@@ -63,34 +122,66 @@ impl Relation {
             targets.extend(list);
             offsets.push(u32::try_from(targets.len()).expect("relation exceeds u32 edges"));
         }
-        Self { offsets, targets }
+        Self::from_csr(offsets, targets)
     }
 
     /// The number of worlds the relation is over.
     #[must_use]
     pub fn num_worlds(&self) -> usize {
-        self.offsets.len() - 1
+        match &self.repr {
+            Repr::Rows { offsets, .. } => offsets.len() - 1,
+            Repr::Classes { class_of, .. } => class_of.len(),
+        }
     }
 
     /// The worlds accessible from `w`, sorted.
     #[inline]
     #[must_use]
     pub fn successors(&self, w: WorldId) -> &[WorldId] {
-        let start = self.offsets[w.index()] as usize;
-        let end = self.offsets[w.index() + 1] as usize;
-        &self.targets[start..end]
+        match &self.repr {
+            Repr::Rows { offsets, targets } => {
+                &targets[offsets[w.index()] as usize..offsets[w.index() + 1] as usize]
+            }
+            Repr::Classes {
+                class_of,
+                offsets,
+                members,
+            } => {
+                let c = class_of[w.index()] as usize;
+                &members[offsets[c] as usize..offsets[c + 1] as usize]
+            }
+        }
+    }
+
+    /// The equivalence classes, when the relation is stored as one: the class of each world,
+    /// numbered densely.
+    #[must_use]
+    pub fn classes(&self) -> Option<&[u32]> {
+        match &self.repr {
+            Repr::Rows { .. } => None,
+            Repr::Classes { class_of, .. } => Some(class_of),
+        }
     }
 
     /// Whether `(from, to)` is an edge.
     #[must_use]
     pub fn has_edge(&self, from: WorldId, to: WorldId) -> bool {
-        self.successors(from).binary_search(&to).is_ok()
+        match &self.repr {
+            Repr::Classes { class_of, .. } => class_of[from.index()] == class_of[to.index()],
+            Repr::Rows { .. } => self.successors(from).binary_search(&to).is_ok(),
+        }
     }
 
     /// The number of edges.
     #[must_use]
     pub fn num_edges(&self) -> usize {
-        self.targets.len()
+        match &self.repr {
+            Repr::Rows { targets, .. } => targets.len(),
+            Repr::Classes { offsets, .. } => offsets
+                .windows(2)
+                .map(|p| ((p[1] - p[0]) as usize).pow(2))
+                .sum(),
+        }
     }
 
     /// Every edge, in order.
@@ -384,6 +475,12 @@ impl KripkeModel {
             .relations
             .iter()
             .map(|rel| {
+                // An equivalence restricted to a subset is an equivalence: keep it compact.
+                if let Some(classes) = rel.classes() {
+                    let kept: Vec<u32> =
+                        old_of_new.iter().map(|old| classes[old.index()]).collect();
+                    return Relation::from_classes(&kept);
+                }
                 Relation::from_sorted_lists(old_of_new.iter().map(|&old| {
                     rel.successors(old)
                         .iter()
@@ -461,6 +558,7 @@ pub struct ModelBuilder {
     valuations: Valuations,
     num_worlds: usize,
     edges: Vec<Vec<(WorldId, WorldId)>>,
+    partitions: Vec<Option<Vec<u32>>>,
     designated: Vec<WorldId>,
     names: Vec<Option<String>>,
     name_index: FxHashMap<String, WorldId>,
@@ -477,6 +575,7 @@ impl ModelBuilder {
             vocab,
             num_worlds: 0,
             edges: vec![Vec::new(); n_agents],
+            partitions: vec![None; n_agents],
             designated: Vec::new(),
             names: Vec::new(),
             name_index: FxHashMap::default(),
@@ -570,6 +669,30 @@ impl ModelBuilder {
         self.add_class(agent, &all);
     }
 
+    /// Makes `agent`'s relation the equivalence whose classes `class_of` gives, one class
+    /// number per world added so far (worlds with equal numbers are indistinguishable to the
+    /// agent). The relation is stored by its classes, in space linear in the worlds; edges
+    /// added for the agent before or after are refused at [`build`](Self::build).
+    pub fn set_partition(&mut self, agent: AgentId, class_of: &[u32]) {
+        if !self.vocab.has_agent(agent) {
+            self.fail(ModelErrorKind::UnknownAgent, agent.to_string());
+            return;
+        }
+        if class_of.len() != self.num_worlds {
+            self.fail(
+                ModelErrorKind::DanglingWorld,
+                format!(
+                    "partition of {} worlds for agent {} in a model of {}",
+                    class_of.len(),
+                    self.vocab.agent_name(agent),
+                    self.num_worlds
+                ),
+            );
+            return;
+        }
+        self.partitions[agent.index()] = Some(class_of.to_vec());
+    }
+
     /// Adds an edge by names: the agent's name and the worlds' names.
     ///
     /// # Errors
@@ -651,11 +774,22 @@ impl ModelBuilder {
                 "ModelBuilder::build",
             ));
         }
-        let relations = self
-            .edges
-            .into_iter()
-            .map(|edges| Relation::from_edges(n, edges))
-            .collect();
+        let mut relations = Vec::with_capacity(self.edges.len());
+        for (agent, (edges, partition)) in self.edges.into_iter().zip(self.partitions).enumerate() {
+            relations.push(match partition {
+                None => Relation::from_edges(n, edges),
+                Some(_) if !edges.is_empty() => {
+                    return Err(ModelError::new(
+                        ModelErrorKind::DanglingWorld,
+                        format!(
+                            "agent {} has both a partition and edges",
+                            self.vocab.agent_name(AgentId::new(agent))
+                        ),
+                    ))
+                }
+                Some(classes) => Relation::from_classes(&classes),
+            });
+        }
         let designated = WorldSet::from_ids(n, self.designated.iter().copied());
         let world_names = self.names.iter().any(Option::is_some).then(|| {
             self.names
@@ -740,6 +874,50 @@ mod tests {
         assert!(r.successors(WorldId::new(1)).is_empty());
         assert_eq!(r.num_edges(), 3);
         assert!(r.has_edge(WorldId::new(2), WorldId::new(0)));
+    }
+
+    #[test]
+    fn partitions_are_stored_by_class_and_read_like_edges() {
+        let (a, b) = (AgentId::new(0), AgentId::new(1));
+        let mut m = ModelBuilder::new(vocab());
+        for _ in 0..5 {
+            m.add_world([]);
+        }
+        m.set_partition(a, &[7, 3, 7, 3, 9]);
+        m.add_class(b, &[WorldId::new(0), WorldId::new(2)]);
+        m.add_class(b, &[WorldId::new(1), WorldId::new(3)]);
+        m.add_class(b, &[WorldId::new(4)]);
+        m.designate(WorldId::new(0));
+        let m = m.build().unwrap();
+        // Stored by classes, read exactly like the same relation given as edges.
+        assert!(m.relation(a).classes().is_some() && m.relation(b).classes().is_none());
+        for w in m.worlds() {
+            assert_eq!(m.successors(a, w), m.successors(b, w));
+        }
+        assert_eq!(m.relation(a).num_edges(), m.relation(b).num_edges());
+        assert!(m.relation(a).has_edge(WorldId::new(1), WorldId::new(3)));
+        assert!(!m.relation(a).has_edge(WorldId::new(0), WorldId::new(1)));
+        assert!(m.is_s5());
+        let (sub, _) = m
+            .restrict(&WorldSet::from_ids(
+                5,
+                [WorldId::new(0), WorldId::new(2), WorldId::new(3)],
+            ))
+            .unwrap();
+        assert!(sub.relation(a).classes().is_some());
+        assert_eq!(
+            sub.successors(a, WorldId::new(0)),
+            &[WorldId::new(0), WorldId::new(1)]
+        );
+
+        let mut bad = ModelBuilder::new(vocab());
+        bad.add_world([]);
+        bad.set_partition(a, &[0, 0]);
+        bad.designate(WorldId::new(0));
+        assert_eq!(
+            bad.build().unwrap_err().kind(),
+            &ModelErrorKind::DanglingWorld
+        );
     }
 
     #[test]

@@ -65,6 +65,13 @@ fn arb_s5_model(max_worlds: usize) -> impl Strategy<Value = KripkeModel> {
                     &vals,
                     |b| {
                         for (a, label) in labels.iter().enumerate() {
+                            // Agent a0 is stored by its classes, the others by their edges,
+                            // so that the laws exercise both representations of a relation.
+                            if a == 0 {
+                                let classes: Vec<u32> = label.iter().map(|&c| c as u32).collect();
+                                b.set_partition(AgentId::new(a), &classes);
+                                continue;
+                            }
                             for x in 0..n {
                                 for y in 0..n {
                                     if label[x] == label[y] {
@@ -192,6 +199,20 @@ proptest! {
         let ext = m.extension(&f).unwrap();
         for w in m.worlds() {
             prop_assert_eq!(ext.contains(w), reference::holds(&m, w, &f).unwrap(), "world {}: {}", w, f.display(m.vocab()));
+        }
+    }
+
+    #[test]
+    fn evaluators_agree_with_the_naive_reference_on_partitioned_s5_models(
+        small in arb_s5_model(30),
+        large in arb_s5_model(90),
+        f in arb_formula(),
+    ) {
+        for m in [&small, &large] {
+            let ext = m.extension(&f).unwrap();
+            for w in m.worlds() {
+                prop_assert_eq!(ext.contains(w), reference::holds(m, w, &f).unwrap());
+            }
         }
     }
 
