@@ -323,25 +323,6 @@ proptest! {
 }
 
 #[test]
-#[ignore = "prints the shape of generated formulas"]
-fn show_generated_formulas() {
-    let mut rng = Rng(12345);
-    for _ in 0..25 {
-        let worlds = 1 + rng.below(4);
-        let (model, p) = random_model(&mut rng, worlds);
-        let f = random_root(&mut rng, true);
-        let d = random_domain(&mut rng, Some(&model), Some(p));
-        let r = Evaluator::new(Config::new()).evaluate(&f, &d).unwrap();
-        println!(
-            "{} cells: {:?} iterations {} :: {f}",
-            d.width() * d.height(),
-            (0..worlds).map(|w| r.count(w)).collect::<Vec<_>>(),
-            r.iterations()
-        );
-    }
-}
-
-#[test]
 fn nested_and_alternating_fixed_points_on_random_floors_match_reference() {
     let formulas = [
         // Alternation: a ν around a μ that reads it (Büchi: reach a, forever).
