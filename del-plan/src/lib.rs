@@ -1,8 +1,12 @@
 //! EPDDL front end and epistemic planners over `del-core` models.
 //!
-//! [`epddl`] holds the EPDDL lexer, error-tolerant parser, AST, diagnostics and type checker;
-//! [`library`] the built-in action-type libraries `basic` and `intermediate`. The grounder, the
-//! ground JSON format and the search strategies (breadth-first, A*, AO*) come later.
+//! - [`epddl`]: the EPDDL lexer, error-tolerant parser, AST, diagnostics, type checker and
+//!   grounder ([`epddl::ground::ground`]), which turns a task into a vocabulary, an initial
+//!   Kripke model, one event model per ground action and a goal;
+//! - [`library`]: the built-in action-type libraries `basic` and `intermediate`;
+//! - [`ground_task`]: a ground planning task independent of EPDDL;
+//! - [`search`]: the planners (breadth-first, A*, greedy best-first, AO*) over ground tasks;
+//! - [`policy`] and [`validate`]: plans and policies, and their validation.
 #![deny(missing_docs)]
 
 pub mod epddl;

@@ -592,16 +592,3 @@ fn every_corpus_pair_grounds() {
         assert!(g.initial.num_worlds() > 0);
     }
 }
-
-#[test]
-fn tigers_initial_theory_is_too_large_under_plank_semantics() {
-    // Only `at-knight room1` is fixed among the knight's positions, and `opened` and
-    // `saved-princess` are never mentioned, so 10 atoms stay free: 2^10 × 20 = 20480 worlds,
-    // all in one class of the knight's, which is 419 million edges.
-    let error = try_ground("Tiger", "instances/problem_1.epddl", Scoping::Lexical).unwrap_err();
-    assert!(
-        error.starts_with("InconsistentInitialState at (23, 6)"),
-        "{error}"
-    );
-    assert!(error.contains("more than 67108864 edges"), "{error}");
-}

@@ -44,7 +44,19 @@ pub fn load_and_ground(files: &TaskFiles) -> Result<Grounding, String> {
     let loaded = load(files)?;
     let grounding = ground(&loaded.task).map_err(|d| d.display(&loaded.sources).to_string())?;
     let initial = &grounding.initial;
-    for empty in initial.vacuity_audit() {
+    // A relation stored by its classes is an equivalence, hence reflexive: no agent can
+    // consider no world possible. Skipping the audit then matters, because it walks every
+    // edge, and a finitary S5 theory can have hundreds of millions (Tiger).
+    let all_equivalences = grounding
+        .vocab
+        .agents()
+        .all(|a| initial.relation(a).classes().is_some());
+    let audit = if all_equivalences {
+        Vec::new()
+    } else {
+        initial.vacuity_audit()
+    };
+    for empty in audit {
         eprintln!(
             "{}: warning: in the initial state, {} considers no world possible at {}{} (every knowledge formula about {} holds there vacuously)",
             files.problem.display(),

@@ -19,11 +19,9 @@ use crate::epddl::diagnostics::{Diagnostic, DiagnosticKind};
 use crate::epddl::source::Span;
 use crate::epddl::typecheck::TypeTable;
 
-/// The largest initial state a theory may produce, in worlds.
+/// The largest initial state a theory may produce, in worlds. There is no limit on edges: a
+/// theory's relations are equivalences, stored by their classes in space linear in the worlds.
 pub const MAX_WORLDS: usize = 1 << 20;
-
-/// The largest initial state a theory may produce, in relation edges (all agents together).
-pub const MAX_EDGES: usize = 1 << 26;
 
 /// A partial valuation: the atoms whose value is known, and their values.
 struct Partial {
@@ -233,7 +231,8 @@ impl<'t> Grounder<'_, 't> {
     /// Backtracking over the atoms the world formulas mention, cut as soon as a partial
     /// valuation falsifies them (exponential in the worst case, small on the corpus), times
     /// 2^u for the u atoms they leave unconstrained; then O(W · |Kw formulas| + edges) for the
-    /// relations of W worlds. At most [`MAX_WORLDS`] worlds and [`MAX_EDGES`] edges are built.
+    /// relations of W worlds, each stored by its classes in O(W) space whatever its number of
+    /// edges. At most [`MAX_WORLDS`] worlds are built.
     pub(crate) fn theory_state(
         &mut self,
         theory: &'t List<TheoryFormula>,
@@ -282,7 +281,9 @@ impl<'t> Grounder<'_, 't> {
             Diagnostic::error(
                 DiagnosticKind::InconsistentInitialState,
                 span,
-                format!("the initial theory allows {what}; delkit builds at most {MAX_WORLDS} worlds and {MAX_EDGES} edges"),
+                format!(
+                    "the initial theory allows {what}; delkit builds at most {MAX_WORLDS} worlds"
+                ),
             )
             .with_context(Some("initial state".into()))
         };
@@ -350,30 +351,20 @@ impl<'t> Grounder<'_, 't> {
                 w.ones().map(AtomId::new).collect::<Vec<_>>(),
             );
         }
-        let mut edges = 0usize;
         for (a, formulas) in kw_formulas.iter().enumerate() {
-            // Worlds that agree on every Kw formula of the agent form one class.
-            let mut classes: FxHashMap<Vec<bool>, Vec<WorldId>> = FxHashMap::default();
-            let mut order = Vec::new();
-            for (i, w) in worlds.iter().enumerate() {
+            // Worlds that agree on every Kw formula of the agent form one class; storing the
+            // relation by its classes keeps it linear in the worlds, even when it is total.
+            let mut class_numbers: FxHashMap<Vec<bool>, u32> = FxHashMap::default();
+            let mut class_of = Vec::with_capacity(worlds.len());
+            for w in &worlds {
                 let signature = formulas
                     .iter()
                     .map(|f| eval(f, w).ok_or_else(not_propositional))
                     .collect::<GResult<Vec<bool>>>()?;
-                let class = classes.entry(signature.clone()).or_default();
-                if class.is_empty() {
-                    order.push(signature);
-                }
-                class.push(WorldId::new(i));
+                let next = class_numbers.len() as u32;
+                class_of.push(*class_numbers.entry(signature).or_insert(next));
             }
-            for signature in order {
-                let class = &classes[&signature];
-                edges += class.len() * class.len();
-                if edges > MAX_EDGES {
-                    return Err(too_large(format!("more than {MAX_EDGES} edges")));
-                }
-                builder.add_class(AgentId::new(a), class);
-            }
+            builder.set_partition(AgentId::new(a), &class_of);
         }
         for d in designated {
             builder.designate(WorldId::new(d));

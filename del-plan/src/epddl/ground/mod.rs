@@ -24,7 +24,7 @@ use super::diagnostics::{Diagnostic, DiagnosticKind};
 use super::task::LoadedTask;
 use actions::ActionContext;
 use formulas::Grounder;
-pub use init::{MAX_EDGES, MAX_WORLDS};
+pub use init::MAX_WORLDS;
 use universe::Universe;
 
 /// How variables that share a name are resolved.
@@ -123,7 +123,7 @@ pub struct Grounding {
 ///
 /// A diagnostic when the task has errors or no problem, when a list-comprehension condition
 /// is not static, when the initial theory is inconsistent or allows more than [`MAX_WORLDS`]
-/// worlds or [`MAX_EDGES`] edges, or when `del-core` rejects a model.
+/// worlds, or when `del-core` rejects a model.
 ///
 /// # Complexity
 ///
