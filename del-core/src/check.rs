@@ -15,16 +15,25 @@ use crate::wellformed::check_formula;
 use smallvec::SmallVec;
 
 /// Evaluates formulas already checked against a model's vocabulary, building the fast path's
-/// indexes once for all of them.
+/// indexes once for all of them, and only when a formula first needs them.
 pub(crate) struct Evaluator<'m> {
     model: &'m KripkeModel,
-    words: Option<crate::small::WordIndex>,
+    words: std::cell::OnceCell<Option<crate::small::WordIndex>>,
 }
 
-impl Evaluator<'_> {
+impl<'m> Evaluator<'m> {
+    /// The model formulas are evaluated over.
+    pub(crate) fn model(&self) -> &'m KripkeModel {
+        self.model
+    }
+
     /// The extension of `formula`.
     pub(crate) fn eval(&self, formula: &Formula) -> WorldSet {
-        match &self.words {
+        let words = self.words.get_or_init(|| {
+            (self.model.num_worlds() <= crate::small::MAX_WORLDS)
+                .then(|| crate::small::WordIndex::new(self.model))
+        });
+        match words {
             Some(index) => {
                 WorldSet::from_word(self.model.num_worlds(), index.eval(self.model, formula))
             }
@@ -109,8 +118,7 @@ impl KripkeModel {
     pub(crate) fn evaluator(&self) -> Evaluator<'_> {
         Evaluator {
             model: self,
-            words: (self.num_worlds() <= crate::small::MAX_WORLDS)
-                .then(|| crate::small::WordIndex::new(self)),
+            words: std::cell::OnceCell::new(),
         }
     }
 

@@ -188,11 +188,14 @@ impl KripkeModel {
         config: UpdateConfig,
     ) -> Result<Option<Update>, EventError> {
         self.check_action(action)?;
+        // One evaluator for every formula of the action, so the fast path's indexes are built
+        // once (and only if a formula needs them).
         let evaluator = self.evaluator();
+        let precondition = |e: EventId| evaluator.eval(action.event(e).precondition());
         // Designated preconditions first: an inapplicable action costs no more than that.
         let mut pre: Vec<Option<WorldSet>> = vec![None; action.num_events()];
         for e in action.designated().iter() {
-            pre[e.index()] = Some(evaluator.eval(action.event(e).precondition()));
+            pre[e.index()] = Some(precondition(e));
         }
         let mut seeds = Vec::new();
         for w in self.designated.iter() {
@@ -209,12 +212,10 @@ impl KripkeModel {
         let pre: Vec<WorldSet> = action
             .event_ids()
             .zip(pre)
-            .map(|(e, known)| {
-                known.unwrap_or_else(|| evaluator.eval(action.event(e).precondition()))
-            })
+            .map(|(e, known)| known.unwrap_or_else(|| precondition(e)))
             .collect();
-        let frames = resolve_frames(self, action, config.observability);
-        let mut update = build_product(self, &evaluator, action, &pre, &frames, &seeds);
+        let frames = resolve_frames(&evaluator, action, config.observability);
+        let mut update = build_product(&evaluator, action, &pre, &frames, &seeds);
         let designated = WorldSet::from_ids(
             update.model.num_worlds(),
             (0..seeds.len()).map(WorldId::new),
@@ -252,8 +253,9 @@ pub(crate) fn full_product(model: &KripkeModel, action: &EventModel) -> Update {
                 .map(move |e| (w, e))
         })
         .collect();
-    let frames = resolve_frames(model, action, ObservabilitySemantics::PerWorld);
-    build_product(model, &model.evaluator(), action, &pre, &frames, &seeds)
+    let evaluator = model.evaluator();
+    let frames = resolve_frames(&evaluator, action, ObservabilitySemantics::PerWorld);
+    build_product(&evaluator, action, &pre, &frames, &seeds)
 }
 
 /// The frame through which an agent observes, for all worlds alike or world by world.
@@ -274,10 +276,11 @@ impl AgentFrames {
 }
 
 fn resolve_frames(
-    model: &KripkeModel,
+    evaluator: &Evaluator<'_>,
     action: &EventModel,
     semantics: ObservabilitySemantics,
 ) -> Vec<AgentFrames> {
+    let model = evaluator.model();
     model
         .vocab
         .agents()
@@ -286,7 +289,7 @@ fn resolve_frames(
             Observability::Conditional(conditions) => {
                 let extensions: Vec<(WorldSet, FrameId)> = conditions
                     .iter()
-                    .map(|(cond, q)| (model.eval(cond), *q))
+                    .map(|(cond, q)| (evaluator.eval(cond), *q))
                     .collect();
                 let at_designated = extensions
                     .iter()
@@ -314,13 +317,13 @@ fn resolve_frames(
 /// Builds the pairs reachable from `seeds` (which get the first ids, in order), their edges
 /// and valuations.
 fn build_product(
-    model: &KripkeModel,
     evaluator: &Evaluator<'_>,
     action: &EventModel,
     pre: &[WorldSet],
     frames: &[AgentFrames],
     seeds: &[(WorldId, EventId)],
 ) -> Update {
+    let model = evaluator.model();
     let num_events = action.num_events();
     let mut id_of = vec![u32::MAX; model.num_worlds() * num_events];
     let mut origin: Vec<(WorldId, EventId)> = Vec::with_capacity(seeds.len());
@@ -371,22 +374,22 @@ fn build_product(
         .map(|(offsets, targets)| Relation::from_csr(offsets, targets))
         .collect();
 
-    // Postconditions are evaluated once over the old model, then read per pair.
-    let posts: Vec<Vec<(crate::ids::AtomId, WorldSet)>> = action
-        .event_ids()
-        .map(|e| {
+    // Postconditions are evaluated once over the old model, and only for the events some pair
+    // has, then read per pair.
+    let mut posts: Vec<Option<Vec<(crate::ids::AtomId, WorldSet)>>> =
+        vec![None; action.num_events()];
+    let mut valuations = Valuations::with_capacity(model.vocab.num_atoms(), origin.len());
+    for (new, &(w, e)) in origin.iter().enumerate() {
+        valuations.push(model.valuations.world(w));
+        let event_posts = posts[e.index()].get_or_insert_with(|| {
             action
                 .event(e)
                 .postconditions()
                 .iter()
                 .map(|(p, phi)| (*p, evaluator.eval(phi)))
                 .collect()
-        })
-        .collect();
-    let mut valuations = Valuations::with_capacity(model.vocab.num_atoms(), origin.len());
-    for (new, &(w, e)) in origin.iter().enumerate() {
-        valuations.push(model.valuations.world(w));
-        for (p, ext) in &posts[e.index()] {
+        });
+        for (p, ext) in event_posts.iter() {
             valuations.set(WorldId::new(new), *p, ext.contains(w));
         }
     }

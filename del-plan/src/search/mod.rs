@@ -18,6 +18,7 @@
 mod aostar;
 mod best_first;
 mod bfs;
+mod invariants;
 pub mod space;
 
 pub use space::{goal_holds, step, unfounded_goal, Applied, StateSpace, StepResult, Unfounded};

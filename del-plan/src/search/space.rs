@@ -1,6 +1,7 @@
 //! The state space the planners share: canonical states with duplicate detection, one place
 //! that decides applicability (strict or lenient), goal tests, and the search limits.
 
+use super::invariants::Invariants;
 use super::{PlannerConfig, SearchError, Semantics, Stats, StopReason};
 use crate::ground_task::GroundTask;
 use del_core::{
@@ -181,6 +182,20 @@ pub fn goal_holds(
     }
 }
 
+/// The task's actions, each with its postconditions simplified over the task's invariants
+/// (or as it is, should rebuilding it fail).
+fn simplified_actions(task: &GroundTask) -> Vec<EventModel> {
+    let invariants = Invariants::of(task);
+    task.actions
+        .iter()
+        .map(|action| {
+            invariants
+                .simplify_action(action)
+                .unwrap_or_else(|_| EventModel::clone(action))
+        })
+        .collect()
+}
+
 /// An action applied at a state: the whole result, and its outcomes by designated event.
 #[derive(Clone, Debug)]
 pub struct Applied {
@@ -201,6 +216,9 @@ pub struct StateSpace<'t> {
     states: Vec<CanonicalState>,
     index: FxHashMap<u64, Vec<usize>>,
     goal: Vec<Option<bool>>,
+    /// The task's actions with postconditions partially evaluated over its invariant atoms:
+    /// what updates apply (their results are the same).
+    actions: Vec<EventModel>,
     /// The statistics so far.
     pub stats: Stats,
 }
@@ -216,6 +234,7 @@ impl<'t> StateSpace<'t> {
             states: Vec::new(),
             index: FxHashMap::default(),
             goal: Vec::new(),
+            actions: simplified_actions(task),
             stats: Stats::default(),
         };
         space.intern(&task.initial);
@@ -293,10 +312,9 @@ impl<'t> StateSpace<'t> {
         action: usize,
         split: bool,
     ) -> Result<Option<Applied>, SearchError> {
-        let event_model = &self.task.actions[action];
-        let model = self.states[id].model().clone();
+        let event_model = &self.actions[action];
         let StepResult::Applied(update) = step(
-            &model,
+            self.states[id].model(),
             event_model,
             self.config.semantics(),
             self.task.update,
