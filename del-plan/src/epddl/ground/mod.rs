@@ -88,6 +88,8 @@ pub struct Grounding {
     /// by effects with positive conditions P and negative ones N gets P ∨ (p ∧ ¬N), or P alone
     /// when N is empty, as in plank.
     pub actions: Vec<Arc<EventModel>>,
+    /// The action type of each ground action (`public-ontic`), in the order of `actions`.
+    pub action_types: Vec<String>,
     /// The goal.
     pub goal: Formula,
 }
@@ -190,8 +192,10 @@ pub fn ground_with(loaded: &LoadedTask, config: GroundConfig) -> Result<Groundin
         vocab: vocab.clone(),
     };
     let mut actions = Vec::new();
+    let mut action_types = Vec::new();
     for action in &domain.actions {
         g.ground_action(action, &cx, &mut actions)?;
+        action_types.resize(actions.len(), action.signature.action_type.text.clone());
     }
     let goal = g.formula(goal)?;
     let name = |n: &Option<super::ast::Name>| n.as_ref().map_or(String::new(), |n| n.text.clone());
@@ -203,6 +207,7 @@ pub fn ground_with(loaded: &LoadedTask, config: GroundConfig) -> Result<Groundin
         true_facts: grounder_facts,
         initial,
         actions,
+        action_types,
         goal,
     })
 }

@@ -1,0 +1,177 @@
+//! Formulas in plank's JSON notation: `"p"`, `"true"`, `{"connective": "and", "formulas": […]}`,
+//! `{"connective": "not", "formula": …}` and `{"modality-name": "box", "modality-index":
+//! [agents], "formula": …}`.
+
+use del_core::{AgentId, Formula, Group, Vocabulary};
+use rustc_hash::FxHashMap;
+use serde_json::{json, Value};
+
+use super::error::{ExportError, ExportErrorKind, ImportError, ImportErrorKind};
+use super::read::At;
+
+/// The names an imported document declares, resolved to del-core ids.
+pub(crate) struct Names {
+    pub(crate) atoms: FxHashMap<String, del_core::AtomId>,
+    pub(crate) agents: FxHashMap<String, AgentId>,
+}
+
+/// Writes `formula` in plank's notation. Connectives the format lacks are expanded into
+/// equivalent ones: `a ↔ b` as `(a → b) ∧ (b → a)`, one-of as a disjunction of conjunctions.
+///
+/// # Errors
+///
+/// [`ExportErrorKind::UnsupportedFormula`] for distributed knowledge and dynamic modalities.
+pub(crate) fn to_json(f: &Formula, vocab: &Vocabulary, path: &str) -> Result<Value, ExportError> {
+    let rec = |g: &Formula| to_json(g, vocab, path);
+    let all = |gs: &[Formula]| gs.iter().map(rec).collect::<Result<Vec<_>, _>>();
+    let modal = |name: &str, agents: Vec<AgentId>, body: &Formula| -> Result<Value, ExportError> {
+        let index: Vec<&str> = agents.iter().map(|&a| vocab.agent_name(a)).collect();
+        Ok(json!({"modality-name": name, "modality-index": index, "formula": rec(body)?}))
+    };
+    let members = |g: &Group| g.members(vocab.num_agents()).to_vec();
+    Ok(match f {
+        Formula::True => json!("true"),
+        Formula::False => json!("false"),
+        Formula::Atom(a) => json!(plank_atom_name(vocab, *a)),
+        Formula::Not(g) => json!({"connective": "not", "formula": rec(g)?}),
+        Formula::And(gs) => json!({"connective": "and", "formulas": all(gs)?}),
+        Formula::Or(gs) => json!({"connective": "or", "formulas": all(gs)?}),
+        Formula::Implies(a, b) => json!({"connective": "imply", "formulas": [rec(a)?, rec(b)?]}),
+        Formula::Iff(a, b) => json!({"connective": "and", "formulas": [
+            {"connective": "imply", "formulas": [rec(a)?, rec(b)?]},
+            {"connective": "imply", "formulas": [rec(b)?, rec(a)?]},
+        ]}),
+        Formula::OneOf(gs) => {
+            let mut cases = Vec::new();
+            for i in 0..gs.len() {
+                let mut parts = Vec::new();
+                for (j, g) in gs.iter().enumerate() {
+                    let part = rec(g)?;
+                    parts.push(if i == j {
+                        part
+                    } else {
+                        json!({"connective": "not", "formula": part})
+                    });
+                }
+                cases.push(json!({"connective": "and", "formulas": parts}));
+            }
+            json!({"connective": "or", "formulas": cases})
+        }
+        Formula::Knows(a, g) => modal("box", vec![*a], g)?,
+        Formula::KnowsWhether(a, g) => modal("Kw.box", vec![*a], g)?,
+        Formula::Everybody(group, g) => modal("box", members(group), g)?,
+        Formula::Common(group, g) => modal("C.box", members(group), g)?,
+        Formula::Distributed(..) | Formula::After { .. } | Formula::Announce(..) => {
+            return Err(ExportError::new(
+                ExportErrorKind::UnsupportedFormula,
+                path,
+                "plank's ground JSON has no notation for distributed knowledge or dynamic modalities",
+            ))
+        }
+    })
+}
+
+/// Plank's name of an atom: the predicate and the arguments joined by `_` (`has-key_A`).
+pub(crate) fn plank_atom_name(vocab: &Vocabulary, atom: del_core::AtomId) -> String {
+    let name = vocab.atom_name(atom);
+    let mut out = name.predicate().to_string();
+    for arg in name.args() {
+        out.push('_');
+        out.push_str(arg);
+    }
+    out
+}
+
+/// Reads a formula in plank's notation.
+///
+/// Modalities: `box` over one agent is K_a, over several E_G; `diamond` is its dual;
+/// `Kw.box` is Kw_a (over several agents, every one knows whether); `Kw.diamond` its negation;
+/// `C.box` is C_G and `C.diamond` its dual.
+///
+/// # Errors
+///
+/// An [`ImportError`] naming the path of the malformed part.
+pub(crate) fn from_json(at: &At<'_>, names: &Names) -> Result<Formula, ImportError> {
+    if let Some(text) = at.value().as_str() {
+        return match text {
+            "true" => Ok(Formula::True),
+            "false" => Ok(Formula::False),
+            atom => names
+                .atoms
+                .get(atom)
+                .map(|&a| Formula::Atom(a))
+                .ok_or_else(|| {
+                    at.error(
+                        ImportErrorKind::UnknownName,
+                        format!("`{atom}` is not an atom of the language"),
+                    )
+                }),
+        };
+    }
+    if at.value().get("connective").is_some() {
+        let connective = at.field("connective")?;
+        let parts = || -> Result<Vec<Formula>, ImportError> {
+            at.field("formulas")?
+                .array()?
+                .iter()
+                .map(|g| from_json(g, names))
+                .collect()
+        };
+        return match connective.str()? {
+            "not" => Ok(Formula::not(from_json(&at.field("formula")?, names)?)),
+            "and" => Ok(Formula::And(parts()?)),
+            "or" => Ok(Formula::Or(parts()?)),
+            "imply" => match <[Formula; 2]>::try_from(parts()?) {
+                Ok([a, b]) => Ok(Formula::Implies(Box::new(a), Box::new(b))),
+                Err(parts) => Err(at.field("formulas")?.error(
+                    ImportErrorKind::WrongType,
+                    format!("`imply` takes 2 formulas, not {}", parts.len()),
+                )),
+            },
+            other => Err(connective.error(
+                ImportErrorKind::UnknownName,
+                format!("unknown connective `{other}`"),
+            )),
+        };
+    }
+    let modality = at.field("modality-name")?;
+    let index = at.field("modality-index")?;
+    let mut agents = Vec::new();
+    for a in index.array()? {
+        let name = a.str()?;
+        agents.push(*names.agents.get(name).ok_or_else(|| {
+            a.error(
+                ImportErrorKind::UnknownName,
+                format!("`{name}` is not an agent of the language"),
+            )
+        })?);
+    }
+    if agents.is_empty() {
+        return Err(index.error(ImportErrorKind::WrongType, "a modality needs an agent"));
+    }
+    let body = from_json(&at.field("formula")?, names)?;
+    let knows = |body: Formula| match agents.as_slice() {
+        [a] => Formula::Knows(*a, Box::new(body)),
+        _ => Formula::Everybody(Group::of(agents.iter().copied()), Box::new(body)),
+    };
+    let knows_whether = |body: &Formula| {
+        Formula::and(
+            agents
+                .iter()
+                .map(|&a| Formula::KnowsWhether(a, Box::new(body.clone()))),
+        )
+    };
+    let common = |body: Formula| Formula::Common(Group::of(agents.iter().copied()), Box::new(body));
+    match modality.str()? {
+        "box" => Ok(knows(body)),
+        "diamond" => Ok(Formula::not(knows(Formula::not(body)))),
+        "Kw.box" => Ok(knows_whether(&body)),
+        "Kw.diamond" => Ok(Formula::not(knows_whether(&body))),
+        "C.box" => Ok(common(body)),
+        "C.diamond" => Ok(Formula::not(common(Formula::not(body)))),
+        other => Err(modality.error(
+            ImportErrorKind::UnknownName,
+            format!("unknown modality `{other}`"),
+        )),
+    }
+}
