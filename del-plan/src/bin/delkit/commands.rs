@@ -1,13 +1,15 @@
 //! The subcommands: each loads the task, does its one job, and prints its result.
 
-use crate::load::{load, load_and_ground};
-use crate::Command;
+use crate::load::{load, load_and_ground, load_source};
+use crate::{Command, TaskFiles};
 use del_core::{AtomFamily, Group, KnowledgeTable, TraceStep, Viewpoint};
+use del_plan::ground_json::{self, JsonTask};
 use del_plan::ground_task::GroundTask;
 use del_plan::policy::Policy;
 use del_plan::search::{Outcome, Planner, PlannerConfig, Semantics, Stats, Strategy};
 use del_plan::validate::{validate_policy, validate_sequence, Step, ValidateError, Validation};
 use serde_json::{json, Value};
+use std::path::Path;
 use std::process::ExitCode;
 use std::time::Duration;
 
@@ -65,8 +67,9 @@ pub fn run(command: Command) -> Result<ExitCode, String> {
             }
             Ok(ExitCode::SUCCESS)
         }
+        Command::Export { files, output } => export(&files, &output),
         Command::Plan {
-            files,
+            source,
             strategy,
             lenient,
             json,
@@ -74,7 +77,7 @@ pub fn run(command: Command) -> Result<ExitCode, String> {
             node_limit,
             time_limit,
         } => {
-            let task: GroundTask = load_and_ground(&files)?.into();
+            let task = load_source(&source)?;
             let strategy = Strategy::from_name(&strategy).ok_or("unknown strategy")?;
             let mut config = PlannerConfig::new().with_semantics(semantics(lenient));
             if let Some(n) = node_limit {
@@ -88,13 +91,13 @@ pub fn run(command: Command) -> Result<ExitCode, String> {
             plan(&task, strategy, config, json, dot.as_deref())
         }
         Command::Validate {
-            files,
+            source,
             actions,
             policy,
             lenient,
             json,
         } => {
-            let task: GroundTask = load_and_ground(&files)?.into();
+            let task = load_source(&source)?;
             let verdict = match policy {
                 Some(path) => {
                     let text = std::fs::read_to_string(&path)
@@ -127,6 +130,66 @@ pub fn run(command: Command) -> Result<ExitCode, String> {
             trace(&task, &actions, &family, &groups, json)
         }
     }
+}
+
+/// `delkit export`: grounds the task and writes it into `dir`, atomically.
+fn export(files: &TaskFiles, dir: &Path) -> Result<ExitCode, String> {
+    if !dir.is_dir() {
+        eprintln!("delkit: {}: not a directory", dir.display());
+        return Ok(ExitCode::from(2));
+    }
+    let grounding = load_and_ground(files)?;
+    let document = ground_json::export(&JsonTask::from(grounding)).map_err(|e| e.to_string())?;
+    let mut text = serde_json::to_string_pretty(&document).map_err(|e| e.to_string())?;
+    text.push('\n');
+    let target = dir.join(export_file_name(files));
+    // Written beside the target and renamed over it, so that the file appears whole or not
+    // at all.
+    let temporary = dir.join(format!(
+        ".{}.{}.tmp",
+        export_file_name(files),
+        std::process::id()
+    ));
+    let written =
+        std::fs::write(&temporary, text).and_then(|()| std::fs::rename(&temporary, &target));
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&temporary);
+        return Err(format!("{}: {e}", target.display()));
+    }
+    println!("{}", target.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// plank's name for the export of a problem: `<domain directory>__<problem>.json`, with the
+/// problem's path below `<domain directory>/instances/` joined by `_`, or its bare name when
+/// the problem is elsewhere.
+fn export_file_name(files: &TaskFiles) -> String {
+    let stem = |p: &Path| {
+        p.file_stem().map_or_else(
+            || "problem".to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        )
+    };
+    let domain_dir = files.domain.parent().filter(|d| !d.as_os_str().is_empty());
+    let below_instances = domain_dir.and_then(|d| {
+        let instances = std::path::absolute(d.join("instances")).ok()?;
+        let problem = std::path::absolute(&files.problem).ok()?;
+        let relative = problem.strip_prefix(instances).ok()?;
+        let mut parts: Vec<String> = relative
+            .parent()
+            .into_iter()
+            .flat_map(|p| p.iter())
+            .map(|c| c.to_string_lossy().into_owned())
+            .collect();
+        parts.push(stem(relative));
+        let name = std::path::absolute(d)
+            .ok()?
+            .file_name()?
+            .to_string_lossy()
+            .into_owned();
+        Some(format!("{name}__{}.json", parts.join("_")))
+    });
+    below_instances.unwrap_or_else(|| format!("{}.json", stem(&files.problem)))
 }
 
 fn semantics(lenient: bool) -> Semantics {

@@ -1,8 +1,12 @@
 //! Loading and grounding a task from files, with diagnostics on standard error.
 
-use crate::TaskFiles;
+use crate::{TaskFiles, TaskSource};
+use del_core::KripkeModel;
 use del_plan::epddl::ground::{ground, Grounding};
 use del_plan::epddl::{load_task, LoadedTask, Severity, SourceMap};
+use del_plan::ground_json::import_str;
+use del_plan::ground_task::GroundTask;
+use std::path::Path;
 
 /// A loaded task and the source map its diagnostics refer to.
 pub struct Loaded {
@@ -43,28 +47,54 @@ pub fn load(files: &TaskFiles) -> Result<Loaded, String> {
 pub fn load_and_ground(files: &TaskFiles) -> Result<Grounding, String> {
     let loaded = load(files)?;
     let grounding = ground(&loaded.task).map_err(|d| d.display(&loaded.sources).to_string())?;
-    let initial = &grounding.initial;
+    warn_vacuous_knowledge(&files.problem, &grounding.initial);
+    Ok(grounding)
+}
+
+/// The task of `plan` and `validate`: grounded from EPDDL files, or imported from a ground
+/// JSON export.
+pub fn load_source(source: &TaskSource) -> Result<GroundTask, String> {
+    if let Some(path) = &source.ground_json {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let task = import_str(&text)
+            .map_err(|e| format!("{}: {e}", path.display()))?
+            .task;
+        warn_vacuous_knowledge(path, &task.initial);
+        return Ok(task);
+    }
+    // clap requires both files when there is no `--ground-json`.
+    let (Some(domain), Some(problem)) = (&source.domain, &source.problem) else {
+        return Err("a task needs -d DOMAIN and -p PROBLEM, or --ground-json FILE".into());
+    };
+    let files = TaskFiles {
+        domain: domain.clone(),
+        problem: problem.clone(),
+        libraries: source.libraries.clone(),
+    };
+    Ok(load_and_ground(&files)?.into())
+}
+
+/// Warns about agents that consider no world possible at a reachable world of the initial
+/// state (they know everything there, vacuously).
+fn warn_vacuous_knowledge(file: &Path, initial: &KripkeModel) {
+    let vocab = initial.vocab();
     // A relation stored by its classes is an equivalence, hence reflexive: no agent can
     // consider no world possible. Skipping the audit then matters, because it walks every
     // edge, and a finitary S5 theory can have hundreds of millions (Tiger).
-    let all_equivalences = grounding
-        .vocab
+    if vocab
         .agents()
-        .all(|a| initial.relation(a).classes().is_some());
-    let audit = if all_equivalences {
-        Vec::new()
-    } else {
-        initial.vacuity_audit()
-    };
-    for empty in audit {
+        .all(|a| initial.relation(a).classes().is_some())
+    {
+        return;
+    }
+    for empty in initial.vacuity_audit() {
         eprintln!(
             "{}: warning: in the initial state, {} considers no world possible at {}{} (every knowledge formula about {} holds there vacuously)",
-            files.problem.display(),
-            grounding.vocab.agent_name(empty.agent),
+            file.display(),
+            vocab.agent_name(empty.agent),
             initial.world_name(empty.world),
             if empty.designated { ", a designated world" } else { "" },
-            grounding.vocab.agent_name(empty.agent),
+            vocab.agent_name(empty.agent),
         );
     }
-    Ok(grounding)
 }

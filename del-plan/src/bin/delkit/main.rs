@@ -3,13 +3,26 @@
 //! ```text
 //! delkit parse    -d DOMAIN -p PROBLEM [-l LIB...]
 //! delkit ground   -d DOMAIN -p PROBLEM [-l LIB...] [--json]
-//! delkit plan     -d DOMAIN -p PROBLEM [-l LIB...] [--strategy aostar|bfs|astar|greedy] [--lenient] [--json] [--dot FILE]
-//! delkit validate -d DOMAIN -p PROBLEM [-l LIB...] (-a ACTION[:EVENT]... | --policy FILE) [--lenient] [--json]
+//! delkit export   -d DOMAIN -p PROBLEM [-l LIB...] [-o DIR]
+//! delkit plan     (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) [--strategy aostar|bfs|astar|greedy] [--lenient] [--json] [--dot FILE]
+//! delkit validate (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) (-a ACTION[:EVENT]... | --policy FILE) [--lenient] [--json]
 //! delkit trace    -d DOMAIN -p PROBLEM [-l LIB...] -a ACTION[:EVENT]... --family PRED [--group a,b]... [--json]
 //! ```
 //!
+//! `export` writes the ground task in plank's ground JSON format (see
+//! [`del_plan::ground_json`]) into DIR (default `.`), named as plank names its exports:
+//! `<domain directory>__<problem>.json`, where `<problem>` is the problem file's path below
+//! the domain directory's `instances/` with `/` as `_` and no extension
+//! (`Coin-in-the-Box__problem_1.json`, `Collaboration-through-Communication__cc_2_2_3_problem_1.json`),
+//! or the problem file's name without extension when it is not below `instances/`. The file
+//! is written to a temporary file in DIR and renamed, so it appears whole or not at all; its
+//! path is printed. `plan` and `validate` take a task either from EPDDL files or, with
+//! `--ground-json`, from such an export (plank's or delkit's); action names are then the
+//! export's (`open_A`).
+//!
 //! Exit status: 0 on success (for `validate`, a valid plan), 1 for an invalid specification or
-//! plan, 2 for bad usage. Messages go to standard error; results to standard output.
+//! plan, 2 for bad usage (an output directory that does not exist included). Messages go to
+//! standard error; results to standard output.
 
 mod commands;
 mod load;
@@ -33,11 +46,28 @@ struct TaskFiles {
     libraries: Vec<PathBuf>,
 }
 
+/// Where `plan` and `validate` take their task from: EPDDL files or a ground JSON export.
+#[derive(Args, Debug)]
+struct TaskSource {
+    /// The EPDDL domain file.
+    #[arg(short = 'd', long = "domain", required_unless_present = "ground_json")]
+    domain: Option<PathBuf>,
+    /// The EPDDL problem file.
+    #[arg(short = 'p', long = "problem", required_unless_present = "ground_json")]
+    problem: Option<PathBuf>,
+    /// Action-type library files, added to the built-in `basic` and `intermediate`.
+    #[arg(short = 'l', long = "library")]
+    libraries: Vec<PathBuf>,
+    /// A ground task in plank's ground JSON format, instead of EPDDL files.
+    #[arg(long = "ground-json", value_name = "FILE", conflicts_with_all = ["domain", "problem", "libraries"])]
+    ground_json: Option<PathBuf>,
+}
+
 #[derive(Parser, Debug)]
 #[command(
     name = "delkit",
     version,
-    about = "Epistemic planning with EPDDL: parse, ground, plan, validate, trace."
+    about = "Epistemic planning with EPDDL: parse, ground, export, plan, validate, trace."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -59,10 +89,18 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write the ground task in plank's ground JSON format.
+    Export {
+        #[command(flatten)]
+        files: TaskFiles,
+        /// The directory to write into.
+        #[arg(short = 'o', long = "output", value_name = "DIR", default_value = ".")]
+        output: PathBuf,
+    },
     /// Search for a plan.
     Plan {
         #[command(flatten)]
-        files: TaskFiles,
+        source: TaskSource,
         /// The search strategy.
         #[arg(long, default_value = "aostar", value_parser = ["aostar", "bfs", "astar", "greedy"])]
         strategy: String,
@@ -85,7 +123,7 @@ enum Command {
     /// Validate a sequence of actions or a policy.
     Validate {
         #[command(flatten)]
-        files: TaskFiles,
+        source: TaskSource,
         /// The actions, in order (`action` or `action:event`).
         #[arg(short = 'a', long = "actions", num_args = 1.., conflicts_with = "policy")]
         actions: Vec<String>,
