@@ -1,6 +1,9 @@
 //! EPDDL front-end benchmarks on corpus problems: parsing, type checking (with the built-in
-//! libraries) and grounding, each read against a baseline of the same run that only
-//! tokenizes the two files (one pass over their text).
+//! libraries), grounding, and the whole path from text to ground task, each read against a
+//! baseline of the same run that only tokenizes the two files (one pass over their text).
+//!
+//! Tiger is the largest initial state of the corpus: a finitary S5 theory of 20 480 worlds
+//! whose single agent cannot tell any two apart (4.2 × 10⁸ edges, stored as one class).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use del_plan::epddl::ground::ground;
@@ -12,7 +15,7 @@ use std::path::Path;
 const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/epddl/domains");
 
 /// (label, domain file, problem file, library files) of the problems measured.
-const INSTANCES: [(&str, &str, &str, &[&str]); 5] = [
+const INSTANCES: [(&str, &str, &str, &[&str]); 6] = [
     (
         "blocks-world",
         "Blocks-World/bw.epddl",
@@ -41,6 +44,12 @@ const INSTANCES: [(&str, &str, &str, &[&str]); 5] = [
         "selective-communication",
         "Selective-Communication/sc.epddl",
         "Selective-Communication/instances/problem_1.epddl",
+        &[],
+    ),
+    (
+        "tiger-1",
+        "Tiger/tig.epddl",
+        "Tiger/instances/problem_1.epddl",
         &[],
     ),
 ];
@@ -75,6 +84,17 @@ fn front_end(c: &mut Criterion) {
                 b.iter(|| {
                     let mut s = s.clone();
                     black_box(load_task(&mut s, d, Some(p), &[]))
+                })
+            },
+        );
+        group.bench_with_input(
+            BenchmarkId::new("parse_and_ground", label),
+            &sources,
+            |b, s| {
+                b.iter(|| {
+                    let mut s = s.clone();
+                    let (loaded, _) = load_task(&mut s, d, Some(p), &[]);
+                    black_box(ground(&loaded.unwrap()).unwrap())
                 })
             },
         );
