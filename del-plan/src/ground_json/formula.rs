@@ -175,3 +175,121 @@ pub(crate) fn from_json(at: &At<'_>, names: &Names) -> Result<Formula, ImportErr
         )),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ground_json::read::At;
+    use del_core::{AtomId, KripkeModel, ModelBuilder, WorldId};
+    use proptest::prelude::*;
+    use std::sync::Arc;
+
+    const ATOMS: usize = 3;
+    const AGENTS: usize = 2;
+    const WORLDS: usize = 4;
+
+    fn vocab() -> Arc<Vocabulary> {
+        let mut v = Vocabulary::new();
+        for name in ["a", "b"] {
+            v.add_agent(name).unwrap();
+        }
+        for name in ["p", "q", "r_s"] {
+            v.add_atom(name, &[]).unwrap();
+        }
+        Arc::new(v)
+    }
+
+    fn names(vocab: &Vocabulary) -> Names {
+        Names {
+            atoms: vocab
+                .atoms()
+                .map(|a| (plank_atom_name(vocab, a), a))
+                .collect(),
+            agents: vocab
+                .agents()
+                .map(|a| (vocab.agent_name(a).to_string(), a))
+                .collect(),
+        }
+    }
+
+    fn group() -> impl Strategy<Value = Group> {
+        prop_oneof![
+            Just(Group::All),
+            proptest::collection::vec(0..AGENTS, 1..=AGENTS)
+                .prop_map(|ids| Group::of(ids.into_iter().map(AgentId::new))),
+        ]
+    }
+
+    /// Every formula the format can express, through any of del-core's connectives.
+    fn formula() -> impl Strategy<Value = Formula> {
+        let leaf = prop_oneof![
+            Just(Formula::True),
+            Just(Formula::False),
+            (0..ATOMS).prop_map(|a| Formula::Atom(AtomId::new(a))),
+        ];
+        leaf.prop_recursive(4, 24, 3, |inner| {
+            let boxed = inner.clone().prop_map(Box::new);
+            prop_oneof![
+                inner.clone().prop_map(Formula::not),
+                proptest::collection::vec(inner.clone(), 0..3).prop_map(Formula::And),
+                proptest::collection::vec(inner.clone(), 0..3).prop_map(Formula::Or),
+                proptest::collection::vec(inner.clone(), 0..3).prop_map(Formula::OneOf),
+                (boxed.clone(), boxed.clone()).prop_map(|(a, b)| Formula::Implies(a, b)),
+                (boxed.clone(), boxed.clone()).prop_map(|(a, b)| Formula::Iff(a, b)),
+                (0..AGENTS, boxed.clone()).prop_map(|(a, f)| Formula::Knows(AgentId::new(a), f)),
+                (0..AGENTS, boxed.clone())
+                    .prop_map(|(a, f)| Formula::KnowsWhether(AgentId::new(a), f)),
+                (group(), boxed.clone()).prop_map(|(g, f)| Formula::Everybody(g, f)),
+                (group(), boxed).prop_map(|(g, f)| Formula::Common(g, f)),
+            ]
+        })
+    }
+
+    /// A model of four worlds with arbitrary valuations and relations.
+    fn model() -> impl Strategy<Value = KripkeModel> {
+        (
+            proptest::collection::vec(0u8..1 << ATOMS, WORLDS),
+            proptest::collection::vec(any::<bool>(), AGENTS * WORLDS * WORLDS),
+        )
+            .prop_map(|(labels, edges)| {
+                let mut b = ModelBuilder::new(vocab());
+                for bits in labels {
+                    b.add_world((0..ATOMS).filter(|a| bits >> a & 1 == 1).map(AtomId::new));
+                }
+                for (k, _) in edges.iter().enumerate().filter(|(_, e)| **e) {
+                    let (agent, rest) = (k / (WORLDS * WORLDS), k % (WORLDS * WORLDS));
+                    b.add_edge(
+                        AgentId::new(agent),
+                        WorldId::new(rest / WORLDS),
+                        WorldId::new(rest % WORLDS),
+                    );
+                }
+                b.designate(WorldId::new(0));
+                b.build().unwrap()
+            })
+    }
+
+    proptest! {
+        /// Reading back what was written gives an equivalent formula: the same truth value
+        /// at every world of any model.
+        #[test]
+        fn reading_what_was_written_preserves_truth(f in formula(), m in model()) {
+            let vocab = vocab();
+            let written = to_json(&f, &vocab, "goal").unwrap();
+            let read = from_json(&At::root(&written), &names(&vocab)).unwrap();
+            for w in m.worlds() {
+                prop_assert_eq!(m.holds_at(w, &f).unwrap(), m.holds_at(w, &read).unwrap(), "{:?}", written);
+            }
+        }
+    }
+
+    #[test]
+    fn distributed_knowledge_cannot_be_written() {
+        let f = Formula::Distributed(Group::All, Box::new(Formula::True));
+        let error = to_json(&f, &vocab(), "goal").unwrap_err();
+        assert_eq!(
+            (error.kind(), error.path()),
+            (ExportErrorKind::UnsupportedFormula, "goal")
+        );
+    }
+}
