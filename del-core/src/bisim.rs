@@ -2,7 +2,7 @@
 //! quotient, and a canonical form with a hash, so that equal epistemic states are recognised
 //! whatever the order or multiplicity of their worlds.
 
-use crate::ids::{AgentId, WorldId};
+use crate::ids::WorldId;
 use crate::model::{KripkeModel, Relation, Valuations};
 use crate::sets::WorldSet;
 use rustc_hash::FxHasher;
@@ -44,7 +44,6 @@ impl Partition {
 #[must_use]
 pub fn maximal_bisimulation(model: &KripkeModel) -> Partition {
     let n = model.num_worlds();
-    let agents: Vec<AgentId> = model.vocab().agents().collect();
     let valuations = model.valuations();
     let mut order: Vec<u32> = (0..n as u32).collect();
     order.sort_by(|&a, &b| {
@@ -57,6 +56,15 @@ pub fn maximal_bisimulation(model: &KripkeModel) -> Partition {
         valuations.world(WorldId::new(a as usize)) == valuations.world(WorldId::new(b as usize))
     });
 
+    // Worlds told apart by their valuations alone are never merged, and refinement keeps the
+    // numbering of a partition it does not split: nothing is left to do.
+    if num_classes == n {
+        return Partition {
+            class_of,
+            num_classes,
+        };
+    }
+    let mut next_class = vec![0u32; n];
     let mut signatures: Vec<u32> = Vec::new();
     let mut starts: Vec<usize> = Vec::with_capacity(n + 1);
     let mut scratch: Vec<u32> = Vec::new();
@@ -66,7 +74,7 @@ pub fn maximal_bisimulation(model: &KripkeModel) -> Partition {
         for w in 0..n {
             starts.push(signatures.len());
             signatures.push(class_of[w]);
-            for &a in &agents {
+            for a in model.vocab().agents() {
                 scratch.clear();
                 scratch.extend(
                     model
@@ -83,11 +91,10 @@ pub fn maximal_bisimulation(model: &KripkeModel) -> Partition {
         starts.push(signatures.len());
         let signature = |w: u32| &signatures[starts[w as usize]..starts[w as usize + 1]];
         order.sort_by(|&a, &b| signature(a).cmp(signature(b)));
-        let mut next_class = vec![0u32; n];
         let count = number_runs(&order, &mut next_class, |a, b| signature(a) == signature(b));
         // The signature starts with the old class, so the new partition refines the old one:
         // an equal count means an equal partition, but the numbering may still have changed.
-        class_of = next_class;
+        std::mem::swap(&mut class_of, &mut next_class);
         if count == num_classes {
             break;
         }
@@ -194,7 +201,7 @@ impl KripkeModel {
     /// ```
     #[must_use]
     pub fn contract(&self) -> KripkeModel {
-        let generated = self.generated_submodel();
+        let generated = self.generated();
         let partition = maximal_bisimulation(&generated);
         generated.quotient(&partition)
     }
@@ -218,16 +225,13 @@ impl KripkeModel {
             .vocab
             .agents()
             .map(|a| {
-                Relation::from_sorted_lists(reps.iter().map(|&w| {
-                    let mut list: Vec<WorldId> = self
-                        .successors(a, w)
-                        .iter()
-                        .map(|&v| WorldId::new(partition.class_of(v)))
-                        .collect();
-                    list.sort_unstable();
-                    list.dedup();
-                    list
-                }))
+                Relation::from_row_writer(k, |class, row| {
+                    row.extend(
+                        self.successors(a, reps[class.index()])
+                            .iter()
+                            .map(|&v| WorldId::new(partition.class_of(v))),
+                    );
+                })
             })
             .collect();
         let mut valuations = Valuations::with_capacity(self.vocab.num_atoms(), k);

@@ -75,7 +75,9 @@ pub use sets::{DenseId, EventSet, IdSet, WorldSet};
 pub use table::{
     trace, AtomFamily, KnowledgeRow, KnowledgeTable, TraceError, TraceStep, Viewpoint,
 };
-pub use update::{Applicability, ObservabilitySemantics, Outcome, Update, UpdateConfig};
+pub use update::{
+    Applicability, ObservabilitySemantics, Outcome, PreparedModel, Update, UpdateConfig,
+};
 pub use vocab::{AtomName, Vocabulary};
 pub use wellformed::{check_formula, MAX_FORMULA_DEPTH};
 

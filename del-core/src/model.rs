@@ -113,15 +113,27 @@ impl Relation {
         }
     }
 
-    /// Builds a relation from per-world successor lists that are already sorted and unique.
-    pub(crate) fn from_sorted_lists(lists: impl IntoIterator<Item = Vec<WorldId>>) -> Self {
-        let mut offsets = vec![0u32];
-        let mut targets = Vec::new();
-        for list in lists {
-            debug_assert!(list.windows(2).all(|p| p[0] < p[1]));
-            targets.extend(list);
+    /// Builds a relation over `num_worlds` worlds whose row `w` is what `write(w, row)` appends
+    /// to `row` (in any order, repetitions allowed): the rows are written straight into the
+    /// compressed arrays, with no list per world.
+    pub(crate) fn from_row_writer(
+        num_worlds: usize,
+        mut write: impl FnMut(WorldId, &mut Vec<WorldId>),
+    ) -> Self {
+        let mut offsets = Vec::with_capacity(num_worlds + 1);
+        offsets.push(0u32);
+        let mut targets = Vec::with_capacity(num_worlds);
+        for w in 0..num_worlds {
+            let start = targets.len();
+            write(WorldId::new(w), &mut targets);
+            let row = &mut targets[start..];
+            row.sort_unstable();
+            let unique = dedup_sorted(row);
+            targets.truncate(start + unique);
             offsets.push(u32::try_from(targets.len()).expect("relation exceeds u32 edges"));
         }
+        // Quotients are what a planner keeps: no spare capacity.
+        targets.shrink_to_fit();
         Self::from_csr(offsets, targets)
     }
 
@@ -450,7 +462,8 @@ impl KripkeModel {
     /// The worlds reachable from the designated worlds through any agent's relation.
     #[must_use]
     pub fn reachable(&self) -> WorldSet {
-        let agents: Vec<AgentId> = self.vocab.agents().collect();
+        // Inline for the usual handful of agents: this runs once per generated state.
+        let agents: smallvec::SmallVec<[AgentId; 8]> = self.vocab.agents().collect();
         self.reachable_from(&self.designated, &agents)
     }
 
@@ -471,27 +484,26 @@ impl KripkeModel {
         for (new, old) in old_of_new.iter().enumerate() {
             new_of_old[old.index()] = new as u32;
         }
-        let relations = self
-            .relations
-            .iter()
-            .map(|rel| {
-                // An equivalence restricted to a subset is an equivalence: keep it compact.
-                if let Some(classes) = rel.classes() {
-                    let kept: Vec<u32> =
-                        old_of_new.iter().map(|old| classes[old.index()]).collect();
-                    return Relation::from_classes(&kept);
-                }
-                Relation::from_sorted_lists(old_of_new.iter().map(|&old| {
-                    rel.successors(old)
-                        .iter()
-                        .filter_map(|v| {
-                            let new = new_of_old[v.index()];
-                            (new != u32::MAX).then(|| WorldId::new(new as usize))
-                        })
-                        .collect()
-                }))
-            })
-            .collect();
+        let relations =
+            self.relations
+                .iter()
+                .map(|rel| {
+                    // An equivalence restricted to a subset is an equivalence: keep it compact.
+                    if let Some(classes) = rel.classes() {
+                        let kept: Vec<u32> =
+                            old_of_new.iter().map(|old| classes[old.index()]).collect();
+                        return Relation::from_classes(&kept);
+                    }
+                    Relation::from_row_writer(old_of_new.len(), |new, row| {
+                        row.extend(rel.successors(old_of_new[new.index()]).iter().filter_map(
+                            |v| {
+                                let new = new_of_old[v.index()];
+                                (new != u32::MAX).then(|| WorldId::new(new as usize))
+                            },
+                        ));
+                    })
+                })
+                .collect();
         let mut valuations = Valuations::with_capacity(self.vocab.num_atoms(), old_of_new.len());
         for &old in &old_of_new {
             valuations.push(self.valuations.world(old));
@@ -526,11 +538,17 @@ impl KripkeModel {
     /// Truth at the designated worlds is unchanged (generated submodels preserve it).
     #[must_use]
     pub fn generated_submodel(&self) -> KripkeModel {
+        self.generated().into_owned()
+    }
+
+    /// The generated submodel, borrowed when every world is reachable (as in the result of
+    /// a product update, which is generated as it is built).
+    pub(crate) fn generated(&self) -> Cow<'_, KripkeModel> {
         let keep = self.reachable();
         if keep.len() == self.num_worlds() {
-            return self.clone();
+            return Cow::Borrowed(self);
         }
-        self.restrict_allowing_empty(&keep).0
+        Cow::Owned(self.restrict_allowing_empty(&keep).0)
     }
 
     /// Whether two models share a vocabulary (the same `Arc`, or equal contents).
@@ -538,6 +556,21 @@ impl KripkeModel {
     pub fn same_vocab(&self, other: &Arc<Vocabulary>) -> bool {
         Arc::ptr_eq(&self.vocab, other) || vocab_equal(&self.vocab, other)
     }
+}
+
+/// Moves the distinct values of a sorted slice to its front; returns how many there are.
+pub(crate) fn dedup_sorted(row: &mut [WorldId]) -> usize {
+    if row.is_empty() {
+        return 0;
+    }
+    let mut kept = 1;
+    for i in 1..row.len() {
+        if row[i] != row[kept - 1] {
+            row[kept] = row[i];
+            kept += 1;
+        }
+    }
+    kept
 }
 
 /// Whether two vocabularies have the same agents and atoms in the same order.

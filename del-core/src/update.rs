@@ -8,7 +8,7 @@ use crate::check::Evaluator;
 use crate::error::{EventError, EventErrorKind};
 use crate::event::{EventModel, Observability};
 use crate::ids::{AgentId, EventId, FrameId, WorldId};
-use crate::model::{KripkeModel, Relation, Valuations};
+use crate::model::{dedup_sorted, KripkeModel, Relation, Valuations};
 use crate::sets::WorldSet;
 
 /// How conditional observability (EPDDL's `if … else` observability conditions) picks an
@@ -187,10 +187,61 @@ impl KripkeModel {
         action: &EventModel,
         config: UpdateConfig,
     ) -> Result<Option<Update>, EventError> {
-        self.check_action(action)?;
-        // One evaluator for every formula of the action, so the fast path's indexes are built
-        // once (and only if a formula needs them).
-        let evaluator = self.evaluator();
+        self.prepare().update_with(action, config)
+    }
+
+    /// This model, prepared for several product updates: the indexes formula evaluation needs
+    /// are built at most once for all of them (a planner applies every action to each state
+    /// it expands).
+    #[must_use]
+    pub fn prepare(&self) -> PreparedModel<'_> {
+        PreparedModel {
+            evaluator: self.evaluator(),
+        }
+    }
+
+    fn check_action(&self, action: &EventModel) -> Result<(), EventError> {
+        if self.same_vocab(action.vocab()) {
+            Ok(())
+        } else {
+            Err(EventError::new(
+                EventErrorKind::VocabularyMismatch,
+                action.name().to_owned(),
+            ))
+        }
+    }
+}
+
+/// A model prepared for several product updates ([`KripkeModel::prepare`]): the one-word fast
+/// path's indexes are built once, when a formula first needs them, and shared by every update.
+pub struct PreparedModel<'m> {
+    evaluator: Evaluator<'m>,
+}
+
+impl<'m> PreparedModel<'m> {
+    /// The model.
+    #[must_use]
+    pub fn model(&self) -> &'m KripkeModel {
+        self.evaluator.model()
+    }
+
+    /// The product update of [`KripkeModel::update_with`], with the same result.
+    ///
+    /// # Complexity
+    ///
+    /// As [`KripkeModel::update_with`], less the indexes already built.
+    ///
+    /// # Errors
+    ///
+    /// As [`KripkeModel::update_with`].
+    pub fn update_with(
+        &self,
+        action: &EventModel,
+        config: UpdateConfig,
+    ) -> Result<Option<Update>, EventError> {
+        let model = self.model();
+        model.check_action(action)?;
+        let evaluator = &self.evaluator;
         let precondition = |e: EventId| evaluator.eval(action.event(e).precondition());
         // Designated preconditions first: an inapplicable action costs no more than that.
         let mut pre: Vec<Option<WorldSet>> = vec![None; action.num_events()];
@@ -198,7 +249,7 @@ impl KripkeModel {
             pre[e.index()] = Some(precondition(e));
         }
         let mut seeds = Vec::new();
-        for w in self.designated.iter() {
+        for w in model.designated.iter() {
             let before = seeds.len();
             for e in action.designated().iter() {
                 if pre[e.index()].as_ref().is_some_and(|p| p.contains(w)) {
@@ -214,8 +265,8 @@ impl KripkeModel {
             .zip(pre)
             .map(|(e, known)| known.unwrap_or_else(|| precondition(e)))
             .collect();
-        let frames = resolve_frames(&evaluator, action, config.observability);
-        let mut update = build_product(&evaluator, action, &pre, &frames, &seeds);
+        let frames = resolve_frames(evaluator, action, config.observability);
+        let mut update = build_product(evaluator, action, &pre, &frames, &seeds);
         let designated = WorldSet::from_ids(
             update.model.num_worlds(),
             (0..seeds.len()).map(WorldId::new),
@@ -223,16 +274,13 @@ impl KripkeModel {
         update.model.designated = designated;
         Ok(Some(update))
     }
+}
 
-    fn check_action(&self, action: &EventModel) -> Result<(), EventError> {
-        if self.same_vocab(action.vocab()) {
-            Ok(())
-        } else {
-            Err(EventError::new(
-                EventErrorKind::VocabularyMismatch,
-                action.name().to_owned(),
-            ))
-        }
+impl std::fmt::Debug for PreparedModel<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PreparedModel")
+            .field("num_worlds", &self.model().num_worlds())
+            .finish_non_exhaustive()
     }
 }
 
@@ -337,8 +385,20 @@ fn build_product(
     // Pairs are numbered in the order they are first reached and processed in that order, so
     // each agent's relation can be written straight into compressed rows.
     let num_agents = model.vocab.num_agents();
-    let mut offsets: Vec<Vec<u32>> = vec![vec![0]; num_agents];
-    let mut targets: Vec<Vec<WorldId>> = vec![Vec::new(); num_agents];
+    // Capacities guessed from the old model, so that rows rarely reallocate as they grow.
+    let expected_pairs = model.num_worlds().max(seeds.len());
+    let mut offsets: Vec<Vec<u32>> = (0..num_agents)
+        .map(|_| {
+            let mut row = Vec::with_capacity(expected_pairs + 1);
+            row.push(0);
+            row
+        })
+        .collect();
+    let mut targets: Vec<Vec<WorldId>> = model
+        .relations
+        .iter()
+        .map(|rel| Vec::with_capacity(rel.num_edges().min(expected_pairs * expected_pairs)))
+        .collect();
     let mut next = 0;
     while next < origin.len() {
         let (w, e) = origin[next];
@@ -404,19 +464,4 @@ fn build_product(
         ),
         origin,
     }
-}
-
-/// Moves the distinct values of a sorted slice to its front; returns how many there are.
-fn dedup_sorted(row: &mut [WorldId]) -> usize {
-    if row.is_empty() {
-        return 0;
-    }
-    let mut kept = 1;
-    for i in 1..row.len() {
-        if row[i] != row[kept - 1] {
-            row[kept] = row[i];
-            kept += 1;
-        }
-    }
-    kept
 }

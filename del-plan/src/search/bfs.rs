@@ -28,11 +28,11 @@ pub(super) fn search(
             return Ok((Outcome::Stopped(reason), space.finish()));
         }
         space.stats.expansions += 1;
-        for action in 0..task.actions.len() {
-            let Some(applied) = space.apply(state, action, false)? else {
+        for (action, update) in space.updates_at(state)?.iter().enumerate() {
+            let Some(update) = update else {
                 continue;
             };
-            let next = applied.whole;
+            let next = space.intern_whole(update);
             if next < parent.len() {
                 continue;
             }

@@ -59,17 +59,20 @@ impl Invariants {
         let mut builder = EventModelBuilder::new(action.name(), Arc::clone(action.vocab()));
         for e in action.event_ids() {
             let event = action.event(e);
+            // A propositional precondition has one reading in every semantics, so it can be
+            // folded too; a modal one stays as written (strict semantics reads its shape).
+            let precondition = if event.precondition().is_propositional() {
+                self.simplify(event.precondition())
+            } else {
+                event.precondition().clone()
+            };
             let posts = event
                 .postconditions()
                 .iter()
                 .map(|(p, phi)| (*p, self.simplify(phi)))
                 .filter(|(p, phi)| *phi != Formula::Atom(*p))
                 .collect();
-            builder.add_event(Event::new(
-                event.name(),
-                event.precondition().clone(),
-                posts,
-            ));
+            builder.add_event(Event::new(event.name(), precondition, posts));
         }
         for frame in action.frames() {
             let edges: Vec<_> = action
@@ -158,6 +161,7 @@ fn fold_junction(parts: impl Iterator<Item = Formula>, conjunction: bool) -> For
             return true;
         }
         if part == absorbing || kept.iter().any(|k| complementary(k, &part)) {
+            // `complementary` only pairs propositional formulas, whose truth is classical.
             return false;
         }
         kept.push(part);
@@ -181,9 +185,10 @@ fn fold_junction(parts: impl Iterator<Item = Formula>, conjunction: bool) -> For
     }
 }
 
-/// Whether one formula is the negation of the other.
+/// Whether one formula is the negation of the other, both propositional.
 fn complementary(a: &Formula, b: &Formula) -> bool {
-    matches!(a, Formula::Not(x) if **x == *b) || matches!(b, Formula::Not(x) if **x == *a)
+    let negates = |x: &Formula, y: &Formula| matches!(x, Formula::Not(inner) if **inner == *y);
+    (negates(a, b) || negates(b, a)) && a.is_propositional()
 }
 
 #[cfg(test)]

@@ -5,8 +5,8 @@ use super::invariants::Invariants;
 use super::{PlannerConfig, SearchError, Semantics, Stats, StopReason};
 use crate::ground_task::GroundTask;
 use del_core::{
-    AgentId, CanonicalState, CheckError, EventId, EventModel, Formula, KripkeModel, Update,
-    UpdateConfig, WorldId, WorldSet,
+    AgentId, CanonicalState, CheckError, EventId, EventModel, Formula, KripkeModel, PreparedModel,
+    Update, UpdateConfig, WorldId, WorldSet,
 };
 use rustc_hash::FxHashMap;
 use std::time::Instant;
@@ -50,7 +50,22 @@ pub fn step(
     semantics: Semantics,
     config: UpdateConfig,
 ) -> Result<StepResult, SearchError> {
-    let Some(update) = model.update_with(action, config)? else {
+    step_prepared(&model.prepare(), action, semantics, config)
+}
+
+/// [`step`] at a model prepared for several actions (the result is the same).
+///
+/// # Errors
+///
+/// As [`step`].
+pub fn step_prepared(
+    prepared: &PreparedModel<'_>,
+    action: &EventModel,
+    semantics: Semantics,
+    config: UpdateConfig,
+) -> Result<StepResult, SearchError> {
+    let model = prepared.model();
+    let Some(update) = prepared.update_with(action, config)? else {
         let applicability = model.applicability(action)?;
         return Ok(StepResult::NotApplicable {
             worlds: applicability.failing.iter().collect(),
@@ -207,6 +222,9 @@ pub struct Applied {
     pub outcomes: Vec<(EventId, usize)>,
 }
 
+/// The end of a chain of states with equal hashes.
+const NO_STATE: usize = usize::MAX;
+
 /// Canonical states, numbered in the order they were met.
 #[derive(Debug)]
 pub struct StateSpace<'t> {
@@ -214,7 +232,11 @@ pub struct StateSpace<'t> {
     config: PlannerConfig,
     started: Instant,
     states: Vec<CanonicalState>,
-    index: FxHashMap<u64, Vec<usize>>,
+    /// The first state met with each canonical hash; the others with that hash follow it
+    /// through `next_same_hash` (one map entry per hash, no list per hash).
+    first_of_hash: FxHashMap<u64, usize>,
+    /// For each state, the next state with the same hash, or `NO_STATE`.
+    next_same_hash: Vec<usize>,
     goal: Vec<Option<bool>>,
     /// The task's actions with postconditions partially evaluated over its invariant atoms:
     /// what updates apply (their results are the same).
@@ -232,7 +254,8 @@ impl<'t> StateSpace<'t> {
             config,
             started: Instant::now(),
             states: Vec::new(),
-            index: FxHashMap::default(),
+            first_of_hash: FxHashMap::default(),
+            next_same_hash: Vec::new(),
             goal: Vec::new(),
             actions: simplified_actions(task),
             stats: Stats::default(),
@@ -268,12 +291,24 @@ impl<'t> StateSpace<'t> {
     /// The id of `model`'s canonical state, adding it if new; returns `(id, is_new)`.
     pub fn intern(&mut self, model: &KripkeModel) -> (usize, bool) {
         let canonical = model.canonical();
-        let bucket = self.index.entry(canonical.hash_value()).or_default();
-        if let Some(&id) = bucket.iter().find(|&&id| self.states[id] == canonical) {
-            return (id, false);
+        let hash = canonical.hash_value();
+        let mut last_with_hash = None;
+        let mut at = self.first_of_hash.get(&hash).copied();
+        while let Some(id) = at {
+            if self.states[id] == canonical {
+                return (id, false);
+            }
+            last_with_hash = Some(id);
+            at = Some(self.next_same_hash[id]).filter(|&next| next != NO_STATE);
         }
         let id = self.states.len();
-        bucket.push(id);
+        match last_with_hash {
+            Some(last) => self.next_same_hash[last] = id,
+            None => {
+                self.first_of_hash.insert(hash, id);
+            }
+        }
+        self.next_same_hash.push(NO_STATE);
         self.states.push(canonical);
         self.goal.push(None);
         self.stats.states = self.states.len();
@@ -347,6 +382,37 @@ impl<'t> StateSpace<'t> {
             whole,
             outcomes: ids,
         }))
+    }
+
+    /// Applies every action at state `id`, in action order, and keeps each result
+    /// (`None` where the action is not applicable) without interning it: the state's model is
+    /// prepared once for all the actions. [`intern_whole`](Self::intern_whole) then interns
+    /// them one at a time, so a search can stop at a goal with the same states as
+    /// [`apply`](Self::apply) action by action would have met.
+    ///
+    /// # Errors
+    ///
+    /// A malformed action.
+    pub fn updates_at(&self, id: usize) -> Result<Vec<Option<Update>>, SearchError> {
+        let prepared = self.states[id].model().prepare();
+        self.actions
+            .iter()
+            .map(|action| {
+                let result =
+                    step_prepared(&prepared, action, self.config.semantics(), self.task.update)?;
+                Ok(match result {
+                    StepResult::Applied(update) => Some(update),
+                    _ => None,
+                })
+            })
+            .collect()
+    }
+
+    /// Interns the whole result of an update from [`updates_at`](Self::updates_at), counting
+    /// one generation (as [`apply`](Self::apply) without `split`); returns the state's id.
+    pub fn intern_whole(&mut self, update: &Update) -> usize {
+        self.stats.generations += 1;
+        self.intern(&update.model).0
     }
 
     /// The limit that has been passed, if any.
