@@ -82,6 +82,16 @@ impl KripkeModel {
     #[must_use]
     pub fn frame_properties_on(&self, agent: AgentId, worlds: &WorldSet) -> FrameProperties {
         let rel = self.relation(agent);
+        if rel.classes().is_some() {
+            // Stored by its classes: an equivalence by construction.
+            return FrameProperties {
+                serial: true,
+                reflexive: true,
+                transitive: true,
+                euclidean: true,
+                symmetric: true,
+            };
+        }
         let mut props = FrameProperties {
             serial: true,
             reflexive: true,

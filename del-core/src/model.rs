@@ -447,9 +447,27 @@ impl KripkeModel {
     pub fn reachable_from(&self, from: &WorldSet, agents: &[AgentId]) -> WorldSet {
         let mut seen = from.clone();
         let mut stack: Vec<WorldId> = from.iter().collect();
+        // A relation stored by classes is walked a class at a time: once one member of a
+        // class has been expanded, the class holds nothing new, which keeps the walk linear
+        // instead of quadratic in the class size.
+        let mut classes_done: Vec<Option<Vec<bool>>> = agents
+            .iter()
+            .map(|&a| {
+                let rel = self.relation(a);
+                rel.classes()
+                    .map(|c| vec![false; c.iter().max().map_or(0, |&m| m as usize + 1)])
+            })
+            .collect();
         while let Some(w) = stack.pop() {
-            for &a in agents {
-                for &v in self.successors(a, w) {
+            for (k, &a) in agents.iter().enumerate() {
+                let rel = self.relation(a);
+                if let (Some(done), Some(classes)) = (&mut classes_done[k], rel.classes()) {
+                    let class = classes[w.index()] as usize;
+                    if std::mem::replace(&mut done[class], true) {
+                        continue;
+                    }
+                }
+                for &v in rel.successors(w) {
                     if seen.insert(v) {
                         stack.push(v);
                     }
