@@ -65,9 +65,12 @@ pub fn maximal_bisimulation(model: &KripkeModel) -> Partition {
         };
     }
     let mut next_class = vec![0u32; n];
-    let mut signatures: Vec<u32> = Vec::new();
+    // A signature is the class, then per agent a length and at least one class in the usual
+    // serial case: sized so that the first round rarely reallocates.
+    let num_agents = model.vocab().num_agents();
+    let mut signatures: Vec<u32> = Vec::with_capacity(n * (1 + 2 * num_agents));
     let mut starts: Vec<usize> = Vec::with_capacity(n + 1);
-    let mut scratch: Vec<u32> = Vec::new();
+    let mut scratch: Vec<u32> = Vec::with_capacity(n);
     loop {
         signatures.clear();
         starts.clear();

@@ -137,13 +137,7 @@ impl KripkeModel {
     ///
     /// [`EventErrorKind::VocabularyMismatch`] if the action has another vocabulary.
     pub fn applicability(&self, action: &EventModel) -> Result<Applicability, EventError> {
-        self.check_action(action)?;
-        let mut failing = self.designated.clone();
-        for e in action.designated().iter() {
-            let pre = self.eval(action.event(e).precondition());
-            failing.difference_with(&pre);
-        }
-        Ok(Applicability { failing })
+        self.prepare().applicability(action)
     }
 
     /// Whether `action` is applicable: every designated world admits a designated event.
@@ -223,6 +217,21 @@ impl<'m> PreparedModel<'m> {
     #[must_use]
     pub fn model(&self) -> &'m KripkeModel {
         self.evaluator.model()
+    }
+
+    /// [`KripkeModel::applicability`], with the same result.
+    ///
+    /// # Errors
+    ///
+    /// As [`KripkeModel::applicability`].
+    pub fn applicability(&self, action: &EventModel) -> Result<Applicability, EventError> {
+        let model = self.model();
+        model.check_action(action)?;
+        let mut failing = model.designated.clone();
+        for e in action.designated().iter() {
+            failing.difference_with(&self.evaluator.eval(action.event(e).precondition()));
+        }
+        Ok(Applicability { failing })
     }
 
     /// The product update of [`KripkeModel::update_with`], with the same result.
@@ -374,7 +383,9 @@ fn build_product(
     let model = evaluator.model();
     let num_events = action.num_events();
     let mut id_of = vec![u32::MAX; model.num_worlds() * num_events];
-    let mut origin: Vec<(WorldId, EventId)> = Vec::with_capacity(seeds.len());
+    // There are at most |W|·|E| pairs: reserving them all spares every reallocation.
+    let max_pairs = model.num_worlds() * num_events;
+    let mut origin: Vec<(WorldId, EventId)> = Vec::with_capacity(max_pairs);
     for &(w, e) in seeds {
         let slot = &mut id_of[w.index() * num_events + e.index()];
         if *slot == u32::MAX {
@@ -385,11 +396,11 @@ fn build_product(
     // Pairs are numbered in the order they are first reached and processed in that order, so
     // each agent's relation can be written straight into compressed rows.
     let num_agents = model.vocab.num_agents();
-    // Capacities guessed from the old model, so that rows rarely reallocate as they grow.
-    let expected_pairs = model.num_worlds().max(seeds.len());
+    // Each agent has one row per pair; its edges are guessed from the old model's, so that
+    // rows rarely reallocate as they grow.
     let mut offsets: Vec<Vec<u32>> = (0..num_agents)
         .map(|_| {
-            let mut row = Vec::with_capacity(expected_pairs + 1);
+            let mut row = Vec::with_capacity(max_pairs + 1);
             row.push(0);
             row
         })
@@ -397,7 +408,7 @@ fn build_product(
     let mut targets: Vec<Vec<WorldId>> = model
         .relations
         .iter()
-        .map(|rel| Vec::with_capacity(rel.num_edges().min(expected_pairs * expected_pairs)))
+        .map(|rel| Vec::with_capacity(rel.num_edges().min(max_pairs * max_pairs)))
         .collect();
     let mut next = 0;
     while next < origin.len() {

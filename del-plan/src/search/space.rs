@@ -66,7 +66,7 @@ pub fn step_prepared(
 ) -> Result<StepResult, SearchError> {
     let model = prepared.model();
     let Some(update) = prepared.update_with(action, config)? else {
-        let applicability = model.applicability(action)?;
+        let applicability = prepared.applicability(action)?;
         return Ok(StepResult::NotApplicable {
             worlds: applicability.failing.iter().collect(),
         });
