@@ -76,6 +76,20 @@ impl WordIndex {
         })
     }
 
+    /// The extension of an operand of a Boolean connective: atoms, most of the operands of
+    /// grounded conditional effects, are read here without a call.
+    #[inline(always)]
+    fn operand(&self, model: &KripkeModel, formula: &Formula) -> u64 {
+        match formula {
+            Formula::Atom(p) => self.atoms[p.index()],
+            Formula::Not(inner) => match &**inner {
+                Formula::Atom(p) => !self.atoms[p.index()] & self.full(),
+                _ => self.eval(model, formula),
+            },
+            _ => self.eval(model, formula),
+        }
+    }
+
     /// The extension of `formula` at `model`, whose index this is.
     pub(crate) fn eval(&self, model: &KripkeModel, formula: &Formula) -> u64 {
         let full = self.full();
@@ -83,14 +97,14 @@ impl WordIndex {
             Formula::True => full,
             Formula::False => 0,
             Formula::Atom(p) => self.atoms[p.index()],
-            Formula::Not(f) => !self.eval(model, f) & full,
+            Formula::Not(f) => !self.operand(model, f) & full,
             Formula::And(fs) => {
                 let mut acc = full;
                 for f in fs {
                     if acc == 0 {
                         break;
                     }
-                    acc &= self.eval(model, f);
+                    acc &= self.operand(model, f);
                 }
                 acc
             }
@@ -100,7 +114,7 @@ impl WordIndex {
                     if acc == full {
                         break;
                     }
-                    acc |= self.eval(model, f);
+                    acc |= self.operand(model, f);
                 }
                 acc
             }
