@@ -105,7 +105,16 @@ enum Next {
     Invalid(String),
 }
 
-impl Replay<'_> {
+impl<'t> Replay<'t> {
+    fn new(task: &'t GroundTask, semantics: Semantics) -> Self {
+        Self {
+            task,
+            semantics,
+            vacuous: Vec::new(),
+            false_beliefs: Vec::new(),
+        }
+    }
+
     fn step(
         &mut self,
         model: &KripkeModel,
@@ -245,12 +254,7 @@ pub fn validate_sequence(
     steps: &[Step],
     semantics: Semantics,
 ) -> Result<Validation, ValidateError> {
-    let mut replay = Replay {
-        task,
-        semantics,
-        vacuous: Vec::new(),
-        false_beliefs: Vec::new(),
-    };
+    let mut replay = Replay::new(task, semantics);
     let mut model = task.initial.clone();
     for (k, s) in steps.iter().enumerate() {
         match replay.step(&model, k + 1, &s.action)? {
@@ -305,12 +309,7 @@ pub fn validate_policy(
     policy: &Policy,
     semantics: Semantics,
 ) -> Result<Validation, ValidateError> {
-    let mut replay = Replay {
-        task,
-        semantics,
-        vacuous: Vec::new(),
-        false_beliefs: Vec::new(),
-    };
+    let mut replay = Replay::new(task, semantics);
     let mut problem = None;
     let mut leaves = 0usize;
     let mut stack: Vec<(Option<usize>, KripkeModel, usize)> =
