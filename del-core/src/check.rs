@@ -216,6 +216,16 @@ impl KripkeModel {
 
     /// {w : R_a(w) ⊆ s}.
     pub(crate) fn box_of(&self, a: AgentId, s: &WorldSet) -> WorldSet {
+        if let Some(classes) = self.relation(a).classes() {
+            // A relation stored by classes: a class is inside `s` or not as a whole, so one
+            // pass finds the classes with a member outside, and K_a holds at the others.
+            let num_classes = classes.iter().max().map_or(0, |&c| c as usize + 1);
+            let mut leaks = vec![false; num_classes];
+            for (w, &c) in classes.iter().enumerate() {
+                leaks[c as usize] |= !s.contains(WorldId::new(w));
+            }
+            return WorldSet::from_fn(self.num_worlds(), |w| !leaks[classes[w.index()] as usize]);
+        }
         WorldSet::from_fn(self.num_worlds(), |w| {
             self.successors(a, w).iter().all(|&v| s.contains(v))
         })
