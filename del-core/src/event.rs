@@ -91,6 +91,12 @@ impl Frame {
         &self.name
     }
 
+    /// The number of events the frame is over.
+    #[must_use]
+    pub fn num_events(&self) -> usize {
+        self.successors.len()
+    }
+
     /// The events an observer in this frame considers possible when `e` happens.
     #[must_use]
     pub fn successors(&self, e: EventId) -> &[EventId] {

@@ -405,15 +405,54 @@ fn build_product(
             row
         })
         .collect();
+    // An agent whose relation is stored by classes and who observes through one frame that
+    // is an equivalence keeps a relation stored by classes: (w, e) and (v, f) are related
+    // exactly when w, v share a class and e, f share a frame class. Its pairs are discovered
+    // once per such class pair, which keeps the product linear in the worlds.
+    let class_keys: Vec<Option<(&[u32], Vec<usize>)>> = frames
+        .iter()
+        .enumerate()
+        .map(|(a, agent_frames)| {
+            let classes = model.relation(AgentId::new(a)).classes()?;
+            let AgentFrames::Everywhere(q) = agent_frames else {
+                return None;
+            };
+            let event_class = frame_classes(&action.frames()[q.index()])?;
+            Some((classes, event_class))
+        })
+        .collect();
+    let mut keys_done: Vec<rustc_hash::FxHashSet<(u32, usize)>> =
+        vec![Default::default(); num_agents];
     let mut targets: Vec<Vec<WorldId>> = model
         .relations
         .iter()
-        .map(|rel| Vec::with_capacity(rel.num_edges().min(max_pairs * max_pairs)))
+        .zip(&class_keys)
+        .map(|(rel, keyed)| match keyed {
+            Some(_) => Vec::new(),
+            None => Vec::with_capacity(rel.num_edges().min(max_pairs * max_pairs)),
+        })
         .collect();
     let mut next = 0;
     while next < origin.len() {
         let (w, e) = origin[next];
         for (a, agent_frames) in frames.iter().enumerate() {
+            if let Some((classes, event_class)) = &class_keys[a] {
+                let key = (classes[w.index()], event_class[e.index()]);
+                if keys_done[a].insert(key) {
+                    let frame =
+                        &action.frames()[agent_frames.at(w).expect("a fixed frame").index()];
+                    for &v in model.successors(AgentId::new(a), w) {
+                        for &f in frame.successors(e) {
+                            let slot = &mut id_of[v.index() * num_events + f.index()];
+                            if *slot == u32::MAX && pre[f.index()].contains(v) {
+                                *slot = origin.len() as u32;
+                                origin.push((v, f));
+                            }
+                        }
+                    }
+                }
+                continue;
+            }
             let start = targets[a].len();
             if let Some(q) = agent_frames.at(w) {
                 let frame = &action.frames()[q.index()];
@@ -442,7 +481,19 @@ fn build_product(
     let relations = offsets
         .into_iter()
         .zip(targets)
-        .map(|(offsets, targets)| Relation::from_csr(offsets, targets))
+        .zip(&class_keys)
+        .map(|((offsets, targets), keyed)| match keyed {
+            Some((classes, event_class)) => {
+                let keys: Vec<u32> = origin
+                    .iter()
+                    .map(|&(w, e)| {
+                        classes[w.index()] * num_events as u32 + event_class[e.index()] as u32
+                    })
+                    .collect();
+                Relation::from_classes(&keys)
+            }
+            None => Relation::from_csr(offsets, targets),
+        })
         .collect();
 
     // Postconditions are evaluated once over the old model, and only for the events some pair
@@ -475,4 +526,21 @@ fn build_product(
         ),
         origin,
     }
+}
+
+/// The class of each event when `frame` is an equivalence relation (numbered by its least
+/// member), or `None` when it is not.
+fn frame_classes(frame: &crate::event::Frame) -> Option<Vec<usize>> {
+    let n = frame.num_events();
+    let mut class = vec![usize::MAX; n];
+    for (e, slot) in class.iter_mut().enumerate() {
+        let succ = frame.successors(EventId::new(e));
+        let least = succ.first()?.index();
+        // Reflexive, and every successor has exactly the same successors: an equivalence.
+        if !succ.contains(&EventId::new(e)) || succ.iter().any(|f| frame.successors(*f) != succ) {
+            return None;
+        }
+        *slot = least;
+    }
+    Some(class)
 }

@@ -91,6 +91,45 @@ fn arb_s5_model(max_worlds: usize) -> impl Strategy<Value = KripkeModel> {
     })
 }
 
+/// The same random S5 model twice: every relation stored by its classes, and every relation
+/// given by its edges.
+fn arb_s5_pair(max_worlds: usize) -> impl Strategy<Value = (KripkeModel, KripkeModel)> {
+    (1..=max_worlds).prop_flat_map(|n| {
+        (
+            prop::collection::vec(prop::collection::vec(any::<bool>(), ATOMS), n),
+            prop::collection::vec(prop::collection::vec(0..4u32, n), AGENTS),
+            prop::collection::vec(any::<bool>(), n),
+        )
+            .prop_map(move |(vals, labels, designated)| {
+                let by_classes = build(
+                    n,
+                    &vals,
+                    |b| {
+                        for (a, label) in labels.iter().enumerate() {
+                            b.set_partition(AgentId::new(a), label);
+                        }
+                    },
+                    &designated,
+                );
+                let by_edges = build(
+                    n,
+                    &vals,
+                    |b| {
+                        for (a, label) in labels.iter().enumerate() {
+                            for x in 0..n {
+                                for y in (0..n).filter(|&y| label[x] == label[y]) {
+                                    b.add_edge(AgentId::new(a), WorldId::new(x), WorldId::new(y));
+                                }
+                            }
+                        }
+                    },
+                    &designated,
+                );
+                (by_classes, by_edges)
+            })
+    })
+}
+
 fn build(
     n: usize,
     vals: &[Vec<bool>],
@@ -264,6 +303,31 @@ proptest! {
                     prop_assert!(outcome.model.vacuity_audit().is_empty());
                 }
             }
+        }
+    }
+
+    #[test]
+    fn product_update_of_class_stored_relations_equals_the_plain_one(
+        (by_classes, by_edges) in arb_s5_pair(40),
+        announced in arb_formula(),
+        sensing in arb_semi_private(ActionKind::Sensing),
+    ) {
+        // Relations stored by classes take the linear path of product update; the same
+        // relations given by edges take the general one. Both must give the same model.
+        let public = public_announcement("pub", vocab(), announced).unwrap();
+        for action in [&public, &sensing] {
+            let fast = by_classes.update(action).unwrap();
+            let plain = by_edges.update(action).unwrap();
+            prop_assert_eq!(fast.is_some(), plain.is_some());
+            let (Some(fast), Some(plain)) = (fast, plain) else { continue };
+            prop_assert_eq!(&fast.origin, &plain.origin);
+            for a in fast.model.vocab().agents() {
+                prop_assert!(fast.model.relation(a).classes().is_some());
+                for w in fast.model.worlds() {
+                    prop_assert_eq!(fast.model.successors(a, w), plain.model.successors(a, w));
+                }
+            }
+            prop_assert_eq!(fast.model.canonical().model().num_worlds(), plain.model.canonical().model().num_worlds());
         }
     }
 
