@@ -109,6 +109,36 @@ pub fn maximal_bisimulation(model: &KripkeModel) -> Partition {
     }
 }
 
+/// Canonical forms store relations of at most this many edges in compressed rows, larger
+/// equivalences by their classes.
+const CANONICAL_ROWS_UP_TO: usize = 1 << 16;
+
+/// For a relation stored by `classes` and a partition of its worlds, the class of each
+/// partition block in the quotient: blocks that contain members of one original class are
+/// joined (union-find), and the components numbered.
+fn joined_classes(classes: &[u32], partition: &Partition) -> Vec<u32> {
+    let k = partition.num_classes();
+    let mut parent: Vec<u32> = (0..k as u32).collect();
+    fn find(parent: &mut [u32], mut x: u32) -> u32 {
+        while parent[x as usize] != x {
+            parent[x as usize] = parent[parent[x as usize] as usize];
+            x = parent[x as usize];
+        }
+        x
+    }
+    // The first block met in each original class stands for the class.
+    let mut first_block = rustc_hash::FxHashMap::default();
+    for (w, &c) in classes.iter().enumerate() {
+        let block = partition.class_of(WorldId::new(w)) as u32;
+        let anchor = *first_block.entry(c).or_insert(block);
+        let (x, y) = (find(&mut parent, anchor), find(&mut parent, block));
+        if x != y {
+            parent[x.max(y) as usize] = x.min(y);
+        }
+    }
+    (0..k as u32).map(|b| find(&mut parent, b)).collect()
+}
+
 /// Numbers the runs of equal neighbours in `order` 0, 1, … into `class_of`; returns the
 /// number of runs.
 fn number_runs(order: &[u32], class_of: &mut [u32], same: impl Fn(u32, u32) -> bool) -> usize {
@@ -228,6 +258,13 @@ impl KripkeModel {
             .vocab
             .agents()
             .map(|a| {
+                // The quotient of an equivalence by a bisimulation is an equivalence, and stays
+                // stored by classes: two quotient worlds are related when some of their
+                // members share a class, so quotient classes are the components that the
+                // original classes join.
+                if let Some(classes) = self.relation(a).classes() {
+                    return Relation::from_classes(&joined_classes(classes, partition));
+                }
                 Relation::from_row_writer(k, |class, row| {
                     row.extend(
                         self.successors(a, reps[class.index()])
@@ -253,7 +290,13 @@ impl KripkeModel {
     /// The canonical form of this state (see [`CanonicalState`]).
     #[must_use]
     pub fn canonical(&self) -> CanonicalState {
-        let model = self.contract();
+        let mut model = self.contract();
+        // Equal relations must compare and hash equal whatever representation the operations
+        // that built them chose.
+        model.relations = std::mem::take(&mut model.relations)
+            .into_iter()
+            .map(|r| r.normalized(CANONICAL_ROWS_UP_TO))
+            .collect();
         let mut hasher = FxHasher::default();
         model.num_worlds().hash(&mut hasher);
         model.valuations.hash(&mut hasher);

@@ -165,6 +165,48 @@ impl Relation {
         }
     }
 
+    /// The relation in the one representation canonical forms use, which depends only on
+    /// the relation itself: compressed rows up to `threshold` edges; above, classes if it is
+    /// an equivalence and rows if not. Two equal relations normalise to equal values.
+    #[must_use]
+    pub(crate) fn normalized(self, threshold: usize) -> Self {
+        let edges = self.num_edges();
+        match &self.repr {
+            Repr::Classes { .. } if edges <= threshold => {
+                Self::from_row_writer(self.num_worlds(), |w, row| {
+                    row.extend_from_slice(self.successors(w))
+                })
+            }
+            Repr::Rows { .. } if edges > threshold => match self.equivalence_classes() {
+                Some(classes) => Self::from_classes(&classes),
+                None => self,
+            },
+            _ => self,
+        }
+    }
+
+    /// The classes of this relation if it is an equivalence (every world's successors are
+    /// exactly its class, itself included).
+    fn equivalence_classes(&self) -> Option<Vec<u32>> {
+        let n = self.num_worlds();
+        let mut class_of = vec![u32::MAX; n];
+        for w in 0..n {
+            let succ = self.successors(WorldId::new(w));
+            let least = succ.first()?.index();
+            if succ.binary_search(&WorldId::new(w)).is_err() {
+                return None;
+            }
+            if class_of[least] == u32::MAX {
+                class_of[least] = least as u32;
+            }
+            class_of[w] = least as u32;
+            if self.successors(WorldId::new(least)) != succ {
+                return None;
+            }
+        }
+        Some(class_of)
+    }
+
     /// The equivalence classes, when the relation is stored as one: the class of each world,
     /// numbered densely.
     #[must_use]

@@ -93,10 +93,21 @@ fn arb_s5_model(max_worlds: usize) -> impl Strategy<Value = KripkeModel> {
 
 /// The same random S5 model twice: every relation stored by its classes, and every relation
 /// given by its edges.
-fn arb_s5_pair(max_worlds: usize) -> impl Strategy<Value = (KripkeModel, KripkeModel)> {
-    (1..=max_worlds).prop_flat_map(|n| {
+fn arb_s5_pair(
+    max_worlds: usize,
+    atoms_used: usize,
+) -> impl Strategy<Value = (KripkeModel, KripkeModel)> {
+    (1..=max_worlds).prop_flat_map(move |n| {
         (
-            prop::collection::vec(prop::collection::vec(any::<bool>(), ATOMS), n),
+            // Atoms past `atoms_used` are false everywhere: fewer valuations, more worlds
+            // that are bisimilar without being related.
+            prop::collection::vec(
+                prop::collection::vec(any::<bool>(), ATOMS).prop_map(move |mut v| {
+                    v.iter_mut().skip(atoms_used).for_each(|b| *b = false);
+                    v
+                }),
+                n,
+            ),
             prop::collection::vec(prop::collection::vec(0..4u32, n), AGENTS),
             prop::collection::vec(any::<bool>(), n),
         )
@@ -308,7 +319,7 @@ proptest! {
 
     #[test]
     fn product_update_of_class_stored_relations_equals_the_plain_one(
-        (by_classes, by_edges) in arb_s5_pair(40),
+        (by_classes, by_edges) in arb_s5_pair(40, ATOMS),
         announced in arb_formula(),
         sensing in arb_semi_private(ActionKind::Sensing),
     ) {
@@ -329,6 +340,23 @@ proptest! {
             }
             prop_assert_eq!(fast.model.canonical().model().num_worlds(), plain.model.canonical().model().num_worlds());
         }
+    }
+
+    #[test]
+    fn contraction_of_class_stored_relations_equals_the_plain_one(
+        (by_classes, by_edges) in arb_s5_pair(40, 1),
+    ) {
+        // One atom only, so that bisimilar worlds in different classes are common.
+        let fast = by_classes.contract();
+        let plain = by_edges.contract();
+        prop_assert_eq!(fast.num_worlds(), plain.num_worlds());
+        for a in fast.vocab().agents() {
+            prop_assert!(fast.relation(a).classes().is_some());
+            for w in fast.worlds() {
+                prop_assert_eq!(fast.successors(a, w), plain.successors(a, w));
+            }
+        }
+        prop_assert!(fast.is_bisimilar(&plain));
     }
 
     #[test]
