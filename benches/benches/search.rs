@@ -81,37 +81,58 @@ fn corpus_bfs(c: &mut Criterion) {
     let mut group = c.benchmark_group("search/corpus-bfs");
     group.sample_size(10);
     let library = corpus().join("libraries/intermediate.epddl");
-    let problems = [
+    // Every corpus problem (Selective-Communication takes seconds per run: criterion's
+    // minimum of ten samples makes this group long, so filter it out when iterating).
+    let mut problems: Vec<(String, String)> = vec![
         (
-            "Active-Muddy-Child/amc.epddl",
-            "Active-Muddy-Child/instances/problem_1.epddl",
+            "Active-Muddy-Child/amc.epddl".into(),
+            "Active-Muddy-Child/instances/problem_1.epddl".into(),
         ),
         (
-            "Blocks-World/bw.epddl",
-            "Blocks-World/instances/problem_1.epddl",
+            "Blocks-World/bw.epddl".into(),
+            "Blocks-World/instances/problem_1.epddl".into(),
         ),
         (
-            "Coin-in-the-Box/cb.epddl",
-            "Coin-in-the-Box/instances/problem_4.epddl",
+            "Consecutive-Numbers/cn.epddl".into(),
+            "Consecutive-Numbers/instances/cn5.epddl".into(),
         ),
         (
-            "Collaboration-through-Communication/cc.epddl",
-            "Collaboration-through-Communication/instances/cc_2_2_3/problem_4.epddl",
+            "Gossip/gos.epddl".into(),
+            "Gossip/instances/problem_1.epddl".into(),
         ),
         (
-            "Consecutive-Numbers/cn.epddl",
-            "Consecutive-Numbers/instances/cn5.epddl",
+            "Grapevine/gra.epddl".into(),
+            "Grapevine/instances/problem_1.epddl".into(),
         ),
-        ("Grapevine/gra.epddl", "Grapevine/instances/problem_1.epddl"),
         (
-            "N-Consecutive-Numbers/ncn.epddl",
-            "N-Consecutive-Numbers/instances/ncn-1.epddl",
+            "N-Consecutive-Numbers/ncn.epddl".into(),
+            "N-Consecutive-Numbers/instances/ncn-1.epddl".into(),
+        ),
+        (
+            "Selective-Communication/sc.epddl".into(),
+            "Selective-Communication/instances/problem_1.epddl".into(),
+        ),
+        (
+            "Tiger/tig.epddl".into(),
+            "Tiger/instances/problem_1.epddl".into(),
         ),
     ];
-    for (domain, problem) in problems {
+    for k in 1..=5 {
+        problems.push((
+            "Coin-in-the-Box/cb.epddl".into(),
+            format!("Coin-in-the-Box/instances/problem_{k}.epddl"),
+        ));
+    }
+    for k in 1..=6 {
+        problems.push((
+            "Collaboration-through-Communication/cc.epddl".into(),
+            format!("Collaboration-through-Communication/instances/cc_2_2_3/problem_{k}.epddl"),
+        ));
+    }
+    for (domain, problem) in &problems {
         let dir = corpus().join("domains");
         let task = load(&dir.join(domain), &dir.join(problem), Some(&library));
-        let name = problem.split('/').next().unwrap_or(problem);
+        let name = problem.replace("/instances/", "/").replace(".epddl", "");
         let config = PlannerConfig::new().with_semantics(Semantics::Lenient);
         group.bench_function(format!("{name}/baseline_one_expansion"), |b| {
             b.iter(|| black_box(expand_initial(&task)))
