@@ -314,3 +314,34 @@ fn bad_input_exit_statuses() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn plank_scoping_reproduces_the_published_grapevine_plan() {
+    // Grapevine's `tell ?i ?j` passes ?j to `e-tell ?i`; plank reads the event's ?i as the
+    // action's ?i, delkit by position. The corpus's solution is valid only the plank way.
+    let library = corpus("libraries/intermediate.epddl");
+    let (d, p) = (
+        corpus("domains/Grapevine/gra.epddl"),
+        corpus("domains/Grapevine/instances/problem_1.epddl"),
+    );
+    let plan = [
+        "-a",
+        "tell_C_A",
+        "right_C",
+        "tell_B_C",
+        "tell_A_C",
+        "-l",
+        library.to_str().unwrap(),
+        "--lenient",
+    ];
+    assert_eq!(with_task("validate", &d, &p, &plan).status.code(), Some(1));
+    let mut plank = plan.to_vec();
+    plank.push("--plank-scoping");
+    let out = with_task("validate", &d, &p, &plank);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}

@@ -2,7 +2,7 @@
 
 use crate::{TaskFiles, TaskSource};
 use del_core::KripkeModel;
-use del_plan::epddl::ground::{ground, Grounding};
+use del_plan::epddl::ground::{ground_with, GroundConfig, Grounding, Scoping};
 use del_plan::epddl::{load_task, LoadedTask, Severity, SourceMap};
 use del_plan::ground_json::import_str;
 use del_plan::ground_task::GroundTask;
@@ -46,7 +46,13 @@ pub fn load(files: &TaskFiles) -> Result<Loaded, String> {
 /// initial state (they know everything there, vacuously).
 pub fn load_and_ground(files: &TaskFiles) -> Result<Grounding, String> {
     let loaded = load(files)?;
-    let grounding = ground(&loaded.task).map_err(|d| d.display(&loaded.sources).to_string())?;
+    let scoping = if files.plank_scoping {
+        Scoping::Plank
+    } else {
+        Scoping::Lexical
+    };
+    let grounding = ground_with(&loaded.task, GroundConfig::new().with_scoping(scoping))
+        .map_err(|d| d.display(&loaded.sources).to_string())?;
     warn_vacuous_knowledge(&files.problem, &grounding.initial);
     Ok(grounding)
 }
@@ -70,6 +76,7 @@ pub fn load_source(source: &TaskSource) -> Result<GroundTask, String> {
         domain: domain.clone(),
         problem: problem.clone(),
         libraries: source.libraries.clone(),
+        plank_scoping: source.plank_scoping,
     };
     Ok(load_and_ground(&files)?.into())
 }

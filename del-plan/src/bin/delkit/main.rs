@@ -44,6 +44,10 @@ struct TaskFiles {
     /// defining a library of the same name overrides it).
     #[arg(short = 'l', long = "library")]
     libraries: Vec<PathBuf>,
+    /// Resolve an event parameter to the action's variable of the same name, as plank does,
+    /// instead of by position (the two differ on Grapevine's `tell`).
+    #[arg(long)]
+    plank_scoping: bool,
 }
 
 /// Where `plan` and `validate` take their task from: EPDDL files or a ground JSON export.
@@ -61,6 +65,9 @@ struct TaskSource {
     /// A ground task in plank's ground JSON format, instead of EPDDL files.
     #[arg(long = "ground-json", value_name = "FILE", conflicts_with_all = ["domain", "problem", "libraries"])]
     ground_json: Option<PathBuf>,
+    /// Resolve event parameters as plank does (see `ground --help`).
+    #[arg(long, conflicts_with = "ground_json")]
+    plank_scoping: bool,
 }
 
 #[derive(Parser, Debug)]
