@@ -9,7 +9,7 @@
 //! states by the number of top-level goal conjuncts that fail at some designated world, which
 //! is informative but not admissible; its plans can be longer than the shortest.
 
-use super::bfs::sequence;
+use super::bfs::{expand_new, sequence};
 use super::space::StateSpace;
 use super::{Outcome, PlannerConfig, SearchError, Sequence, Stats};
 use crate::ground_task::GroundTask;
@@ -58,27 +58,22 @@ pub(super) fn search(
         if let Some(reason) = space.exceeded() {
             return Ok((Outcome::Stopped(reason), space.finish()));
         }
-        space.stats.expansions += 1;
-        for action in 0..task.actions.len() {
-            let Some(applied) = space.apply(state, action, false)? else {
-                continue;
-            };
-            let next = applied.whole;
-            if next < parent.len() {
-                continue;
-            }
-            parent.push((state, action));
+        let found = expand_new(&mut space, state, &mut parent, |space, next| {
             depth.push(depth[state] + 1);
             closed.push(false);
             if space.is_goal(next)? {
-                return Ok((
-                    Outcome::Solved(sequence(task, &parent, next)),
-                    space.finish(),
-                ));
+                return Ok(true);
             }
             counter += 1;
-            let f = priority(weighting, depth[next], 1, &conjuncts, &space, next)?;
+            let f = priority(weighting, depth[next], 1, &conjuncts, space, next)?;
             open.push(Reverse((f, counter, next)));
+            Ok(false)
+        })?;
+        if let Some(goal) = found {
+            return Ok((
+                Outcome::Solved(sequence(task, &parent, goal)),
+                space.finish(),
+            ));
         }
     }
     Ok((Outcome::Unsolvable, space.finish()))

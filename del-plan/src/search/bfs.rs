@@ -27,26 +27,48 @@ pub(super) fn search(
         if let Some(reason) = space.exceeded() {
             return Ok((Outcome::Stopped(reason), space.finish()));
         }
-        space.stats.expansions += 1;
-        for (action, update) in space.updates_at(state)?.iter().enumerate() {
-            let Some(update) = update else {
-                continue;
-            };
-            let next = space.intern_whole(update);
-            if next < parent.len() {
-                continue;
-            }
-            parent.push((state, action));
+        let found = expand_new(&mut space, state, &mut parent, |space, next| {
             if space.is_goal(next)? {
-                return Ok((
-                    Outcome::Solved(sequence(task, &parent, next)),
-                    space.finish(),
-                ));
+                return Ok(true);
             }
             queue.push_back(next);
+            Ok(false)
+        })?;
+        if let Some(goal) = found {
+            return Ok((
+                Outcome::Solved(sequence(task, &parent, goal)),
+                space.finish(),
+            ));
         }
     }
     Ok((Outcome::Unsolvable, space.finish()))
+}
+
+/// Expands `state` for a sequential planner: applies every action in order (the state is
+/// prepared once for all of them), interns each whole result, records the parent link of each
+/// state met for the first time and hands it to `visit`, which says whether to stop there.
+/// Returns the state `visit` stopped at.
+pub(super) fn expand_new(
+    space: &mut StateSpace<'_>,
+    state: usize,
+    parent: &mut Vec<(usize, usize)>,
+    mut visit: impl FnMut(&mut StateSpace<'_>, usize) -> Result<bool, SearchError>,
+) -> Result<Option<usize>, SearchError> {
+    space.stats.expansions += 1;
+    for (action, update) in space.updates_at(state)?.iter().enumerate() {
+        let Some(update) = update else {
+            continue;
+        };
+        let next = space.intern_whole(update);
+        if next < parent.len() {
+            continue;
+        }
+        parent.push((state, action));
+        if visit(space, next)? {
+            return Ok(Some(next));
+        }
+    }
+    Ok(None)
 }
 
 /// The actions along the parent links from state 0 to `end`.
