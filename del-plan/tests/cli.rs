@@ -2,27 +2,11 @@
 //! plan, 2 for bad usage; JSON outputs with the documented keys; messages on stderr.
 
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 
-fn pass_through(file: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../examples/pass-through/epddl")
-        .join(file)
-}
-
-fn corpus(file: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/epddl")
-        .join(file)
-}
-
-fn delkit(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_delkit"))
-        .args(args)
-        .output()
-        .expect("delkit runs")
-}
+mod common;
+use common::{corpus, delkit, pass_through};
 
 fn with_task(command: &str, domain: &Path, problem: &Path, rest: &[&str]) -> Output {
     let (d, p) = (domain.to_str().unwrap(), problem.to_str().unwrap());

@@ -4,22 +4,12 @@
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
-fn corpus(file: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/epddl")
-        .join(file)
-}
-
-fn delkit(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_delkit"))
-        .args(args)
-        .output()
-        .expect("delkit runs")
-}
+mod common;
+use common::{corpus, delkit};
 
 fn text(path: &Path) -> &str {
     path.to_str().unwrap()
