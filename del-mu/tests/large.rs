@@ -2,25 +2,16 @@
 //! independent fixed-point check. Ignored by default (the reference takes tens of seconds in
 //! release mode); run with `cargo test --release -p del-mu --test large -- --ignored`.
 
-use del_core::{Formula, ModelBuilder, Vocabulary};
 use del_mu::{parse, reference, Config, Domain, Evaluator, GridLayer};
-use std::sync::Arc;
+
+mod common;
+use common::carrier_worlds;
 
 #[test]
 #[ignore = "310 x 510 x 3 worlds: run in release mode with --ignored"]
 fn report_grid_fast_equals_reference() {
     let (w, h) = (310, 510);
-    let mut v = Vocabulary::new();
-    let carrier = v.add_agent("carrier").unwrap();
-    let open = v.add_atom("open", &["t2"]).unwrap();
-    let mut b = ModelBuilder::new(Arc::new(v));
-    let w0 = b.add_world([open]);
-    let w1 = b.add_world([open]);
-    let w2 = b.add_world([]);
-    b.add_class(carrier, &[w0]);
-    b.add_class(carrier, &[w1, w2]);
-    b.designate(w0);
-    let model = b.build().unwrap();
+    let (model, knows_open) = carrier_worlds(&[0]);
 
     let mut state = 0x0123_4567_89AB_CDEFu64;
     let mut next = move || {
@@ -44,8 +35,7 @@ fn report_grid_fast_equals_reference() {
         }),
     )
     .unwrap();
-    d.add_epistemic("kopen", &Formula::knows(carrier, Formula::atom(open)))
-        .unwrap();
+    d.add_epistemic("kopen", &knows_open).unwrap();
     let f = parse("mu Z. dock | (free | bay & kopen) & <>Z").unwrap();
     let config = Config::new();
     let fast = Evaluator::new(config).evaluate(&f, &d).unwrap();

@@ -1,11 +1,12 @@
 //! The stage convention, routes, ν stages, verification and the restriction to designated
 //! worlds, on hand-checked floors.
 
-use del_core::{Formula, ModelBuilder, Vocabulary};
 use del_mu::{
     parse, Config, Connectivity, Domain, Evaluator, FixedPointKind, GridLayer, ResultErrorKind,
 };
-use std::sync::Arc;
+
+mod common;
+use common::carrier_worlds;
 
 /// ```text
 /// D . # . .
@@ -102,18 +103,7 @@ fn verify_rejects_a_result_of_another_formula() {
 #[test]
 fn epistemic_bay_is_lifted_only_in_worlds_where_the_carrier_knows_it_open() {
     // Three worlds: the carrier knows t2 open in w0 only (w1, w2 are alike to it).
-    let mut v = Vocabulary::new();
-    let carrier = v.add_agent("carrier").unwrap();
-    let open = v.add_atom("open", &["t2"]).unwrap();
-    let mut b = ModelBuilder::new(Arc::new(v));
-    let w0 = b.add_world([open]);
-    let w1 = b.add_world([open]);
-    let w2 = b.add_world([]);
-    b.add_class(carrier, &[w0]);
-    b.add_class(carrier, &[w1, w2]);
-    b.designate(w0);
-    b.designate(w1);
-    let model = b.build().unwrap();
+    let (model, knows_open) = carrier_worlds(&[0, 1]);
 
     // A corridor whose middle cell is the bay.
     let mut d = Domain::with_model(5, 1, &model).unwrap();
@@ -123,8 +113,7 @@ fn epistemic_bay_is_lifted_only_in_worlds_where_the_carrier_knows_it_open() {
         .unwrap();
     d.add_layer("free", GridLayer::from_fn(5, 1, |x, _| x != 2))
         .unwrap();
-    d.add_epistemic("kopen", &Formula::knows(carrier, Formula::atom(open)))
-        .unwrap();
+    d.add_epistemic("kopen", &knows_open).unwrap();
     let f = parse("mu Z. dock | (free | bay & kopen) & <>Z").unwrap();
     let r = Evaluator::default().evaluate(&f, &d).unwrap();
     assert_eq!(r.stage(0, 4, 0), Some(5));
