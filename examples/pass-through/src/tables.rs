@@ -1,7 +1,9 @@
 //! The report's Tables 2 and 3, recomputed by product update along one leaf of each policy.
 
 use crate::domain::{Exchange, PassThrough};
-use del_core::{trace, AtomFamily, Group, KnowledgeTable, TraceError, TraceStep, Viewpoint};
+use del_core::{
+    trace, AtomFamily, Group, KnowledgeTable, TraceError, TraceStep, Viewpoint, Vocabulary,
+};
 
 /// The steps of the third leaf of Figure 1's policy (Table 2).
 pub const TABLE_2_STEPS: [(&str, Option<&str>); 5] = [
@@ -31,6 +33,32 @@ pub enum TableError {
     Trace(#[from] TraceError),
 }
 
+/// An empty table in the report's layout: the family `open(?)`, columns west, east, carrier
+/// and D{west,east}.
+///
+/// # Errors
+///
+/// [`TableError::Unknown`] if the vocabulary lacks one of the three agents.
+pub fn report_table(vocab: &Vocabulary) -> Result<KnowledgeTable, TableError> {
+    let agent = |n: &str| {
+        vocab
+            .agent(n)
+            .ok_or_else(|| TableError::Unknown(n.to_owned()))
+    };
+    let (west, east, carrier) = (agent("west")?, agent("east")?, agent("carrier")?);
+    let family = AtomFamily::parse("open(?)").map_err(|e| TableError::Unknown(e.to_string()))?;
+    let columns = vec![
+        ("west".to_owned(), Viewpoint::Agent(west)),
+        ("east".to_owned(), Viewpoint::Agent(east)),
+        ("carrier".to_owned(), Viewpoint::Agent(carrier)),
+        (
+            "D{west,east}".to_owned(),
+            Viewpoint::Distributed(Group::of([west, east])),
+        ),
+    ];
+    Ok(KnowledgeTable::with_headers(family, columns))
+}
+
 /// The knowledge table of `open(?)` for west, east, carrier and D{west,east} along `steps`.
 ///
 /// # Errors
@@ -40,13 +68,6 @@ pub fn knowledge_table(
     domain: &PassThrough,
     steps: &[(&str, Option<&str>)],
 ) -> Result<KnowledgeTable, TableError> {
-    let vocab = domain.vocab();
-    let agent = |n: &str| {
-        vocab
-            .agent(n)
-            .ok_or_else(|| TableError::Unknown(n.to_owned()))
-    };
-    let (west, east, carrier) = (agent("west")?, agent("east")?, agent("carrier")?);
     let mut resolved = Vec::with_capacity(steps.len());
     for (action_name, event_name) in steps {
         let action = domain
@@ -65,21 +86,7 @@ pub fn knowledge_table(
             outcome,
         });
     }
-    let family = AtomFamily::parse("open(?)").map_err(|e| TableError::Unknown(e.to_string()))?;
-    let columns = vec![
-        ("west".to_owned(), Viewpoint::Agent(west)),
-        ("east".to_owned(), Viewpoint::Agent(east)),
-        ("carrier".to_owned(), Viewpoint::Agent(carrier)),
-        (
-            "D{west,east}".to_owned(),
-            Viewpoint::Distributed(Group::of([west, east])),
-        ),
-    ];
-    let (table, _) = trace(
-        domain.initial(),
-        &resolved,
-        KnowledgeTable::with_headers(family, columns),
-    )?;
+    let (table, _) = trace(domain.initial(), &resolved, report_table(domain.vocab())?)?;
     Ok(table)
 }
 

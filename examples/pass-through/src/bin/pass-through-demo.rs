@@ -5,13 +5,14 @@
 //! validation refuses it, naming the carrier. Everything is printed and written under the
 //! output directory.
 
-use del_core::{trace, AtomFamily, Group, KnowledgeTable, TraceStep, Viewpoint};
+use del_core::{trace, KnowledgeTable, TraceStep};
 use del_plan::epddl::ground::ground;
 use del_plan::epddl::{load_task, SourceMap};
 use del_plan::ground_task::GroundTask;
 use del_plan::policy::Policy;
 use del_plan::search::{Outcome, Planner, PlannerConfig, Semantics};
 use del_plan::validate::validate_policy;
+use pass_through::tables::report_table;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -105,20 +106,7 @@ fn table_along(task: &GroundTask, policy: &Policy, leaf: usize) -> Result<Knowle
         let outcome = step.event.as_ref().and_then(|e| action.event_by_name(e));
         steps.push(TraceStep { action, outcome });
     }
-    let vocab = &task.vocab;
-    let agent = |n: &str| vocab.agent(n).ok_or_else(|| format!("no agent {n}"));
-    let (west, east, carrier) = (agent("west")?, agent("east")?, agent("carrier")?);
-    let columns = vec![
-        ("west".to_owned(), Viewpoint::Agent(west)),
-        ("east".to_owned(), Viewpoint::Agent(east)),
-        ("carrier".to_owned(), Viewpoint::Agent(carrier)),
-        (
-            "D{west,east}".to_owned(),
-            Viewpoint::Distributed(Group::of([west, east])),
-        ),
-    ];
-    let family = AtomFamily::parse("open(?)").map_err(|e| e.to_string())?;
-    let table = KnowledgeTable::with_headers(family, columns);
+    let table = report_table(&task.vocab).map_err(|e| e.to_string())?;
     Ok(trace(&task.initial, &steps, table)
         .map_err(|e| e.to_string())?
         .0)
