@@ -27,13 +27,19 @@ impl<'m> Evaluator<'m> {
         self.model
     }
 
+    /// The one-word index, built on first use, or `None` for a model too large for it.
+    pub(crate) fn words(&self) -> Option<&crate::small::WordIndex> {
+        self.words
+            .get_or_init(|| {
+                (self.model.num_worlds() <= crate::small::MAX_WORLDS)
+                    .then(|| crate::small::WordIndex::new(self.model))
+            })
+            .as_ref()
+    }
+
     /// The extension of `formula`.
     pub(crate) fn eval(&self, formula: &Formula) -> WorldSet {
-        let words = self.words.get_or_init(|| {
-            (self.model.num_worlds() <= crate::small::MAX_WORLDS)
-                .then(|| crate::small::WordIndex::new(self.model))
-        });
-        match words {
+        match self.words() {
             Some(index) => {
                 WorldSet::from_word(self.model.num_worlds(), index.eval(self.model, formula))
             }

@@ -50,6 +50,7 @@ mod formula;
 pub mod frames;
 mod ids;
 mod model;
+mod packed;
 pub mod parse;
 pub mod puzzles;
 pub mod reference;
@@ -71,6 +72,7 @@ pub use formula::{Formula, Group};
 pub use frames::{EmptyRelation, FrameProperties, Guard, VacuousKnowledge};
 pub use ids::{AgentId, AtomId, EventId, FrameId, WorldId};
 pub use model::{KripkeModel, ModelBuilder, Relation, Valuations};
+pub use packed::{PackedCache, PackedRef, PackedState, PackedUpdate, PACKED_MAX_WORLDS};
 pub use sets::{DenseId, EventSet, IdSet, WorldSet};
 pub use table::{
     trace, AtomFamily, KnowledgeRow, KnowledgeTable, TraceError, TraceStep, Viewpoint,

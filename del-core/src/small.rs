@@ -10,16 +10,34 @@ use crate::formula::Formula;
 use crate::ids::WorldId;
 use crate::model::KripkeModel;
 
+/// Where the word evaluator sends the dynamic modalities (`[E, e]ψ`, `[!ψ]φ`), which build an
+/// updated model and so need the model itself.
+pub(crate) trait DynamicFallback {
+    /// The extension of a dynamic `formula`, as one word.
+    fn dynamic(&self, formula: &Formula) -> u64;
+}
+
+impl DynamicFallback for KripkeModel {
+    fn dynamic(&self, formula: &Formula) -> u64 {
+        self.eval_general(formula)
+            .as_words()
+            .first()
+            .copied()
+            .unwrap_or(0)
+    }
+}
+
 /// The largest model the word evaluator handles.
 pub(crate) const MAX_WORLDS: usize = 64;
 
 /// Per-model words: each atom's extension, and each agent's successor set at each world.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct WordIndex {
     atoms: Vec<u64>,
     /// `successors[a * n + w]`.
     successors: Vec<u64>,
     num_worlds: usize,
+    num_agents: usize,
 }
 
 impl WordIndex {
@@ -54,7 +72,44 @@ impl WordIndex {
             atoms,
             successors,
             num_worlds: n,
+            num_agents: model.vocab.num_agents(),
         }
+    }
+
+    /// Rebuilds the index, reusing its buffers, for `num_worlds` worlds whose valuations are
+    /// `valuations` (`stride` words per world) and whose successor sets are `successors`
+    /// (`successors[a * num_worlds + w]`, as this index keeps them).
+    pub(crate) fn refill(
+        &mut self,
+        num_worlds: usize,
+        num_atoms: usize,
+        stride: usize,
+        valuations: &[u64],
+        successors: &[u64],
+    ) {
+        debug_assert!(num_worlds <= MAX_WORLDS);
+        self.atoms.clear();
+        self.atoms.resize(num_atoms, 0);
+        for (w, world) in valuations.chunks_exact(stride).enumerate() {
+            for (k, &word) in world.iter().enumerate() {
+                let mut bits = word;
+                while bits != 0 {
+                    let b = bits.trailing_zeros() as usize;
+                    self.atoms[k * 64 + b] |= 1 << w;
+                    bits &= bits - 1;
+                }
+            }
+        }
+        self.successors.clear();
+        self.successors.extend_from_slice(successors);
+        self.num_worlds = num_worlds;
+        self.num_agents = successors.len() / num_worlds.max(1);
+    }
+
+    /// The successor set of `agent` at world `w`.
+    #[inline]
+    pub(crate) fn successors_of(&self, agent: usize, w: usize) -> u64 {
+        self.successors[agent * self.num_worlds + w]
     }
 
     fn full(&self) -> u64 {
@@ -79,7 +134,7 @@ impl WordIndex {
     /// The extension of an operand of a Boolean connective: atoms, most of the operands of
     /// grounded conditional effects, are read here without a call.
     #[inline(always)]
-    fn operand(&self, model: &KripkeModel, formula: &Formula) -> u64 {
+    fn operand<D: DynamicFallback + ?Sized>(&self, model: &D, formula: &Formula) -> u64 {
         match formula {
             Formula::Atom(p) => self.atoms[p.index()],
             Formula::Not(inner) => match &**inner {
@@ -90,8 +145,9 @@ impl WordIndex {
         }
     }
 
-    /// The extension of `formula` at `model`, whose index this is.
-    pub(crate) fn eval(&self, model: &KripkeModel, formula: &Formula) -> u64 {
+    /// The extension of `formula` at the model this index is of; `model` evaluates the
+    /// dynamic modalities.
+    pub(crate) fn eval<D: DynamicFallback + ?Sized>(&self, model: &D, formula: &Formula) -> u64 {
         let full = self.full();
         match formula {
             Formula::True => full,
@@ -140,13 +196,13 @@ impl WordIndex {
             }
             Formula::Everybody(g, f) => {
                 let s = self.eval(model, f);
-                model.members(g).iter().fold(full, |acc, a| {
+                g.members(self.num_agents).iter().fold(full, |acc, a| {
                     acc & self.boxed(s, |w| self.succ(a.index(), w))
                 })
             }
             Formula::Distributed(g, f) => {
                 let s = self.eval(model, f);
-                let members = model.members(g);
+                let members = g.members(self.num_agents);
                 self.boxed(s, |w| {
                     members
                         .iter()
@@ -155,7 +211,7 @@ impl WordIndex {
             }
             Formula::Common(g, f) => {
                 let outside = !self.eval(model, f) & full;
-                let members = model.members(g);
+                let members = g.members(self.num_agents);
                 let any_step = |w: usize| {
                     members
                         .iter()
@@ -178,10 +234,7 @@ impl WordIndex {
                 }
                 !reaches & full
             }
-            Formula::After { .. } | Formula::Announce(..) => {
-                let set = model.eval_general(formula);
-                set.as_words().first().copied().unwrap_or(0)
-            }
+            Formula::After { .. } | Formula::Announce(..) => model.dynamic(formula),
         }
     }
 }

@@ -194,7 +194,7 @@ impl KripkeModel {
         }
     }
 
-    fn check_action(&self, action: &EventModel) -> Result<(), EventError> {
+    pub(crate) fn check_action(&self, action: &EventModel) -> Result<(), EventError> {
         if self.same_vocab(action.vocab()) {
             Ok(())
         } else {
@@ -209,7 +209,7 @@ impl KripkeModel {
 /// A model prepared for several product updates ([`KripkeModel::prepare`]): the one-word fast
 /// path's indexes are built once, when a formula first needs them, and shared by every update.
 pub struct PreparedModel<'m> {
-    evaluator: Evaluator<'m>,
+    pub(crate) evaluator: Evaluator<'m>,
 }
 
 impl<'m> PreparedModel<'m> {

@@ -1,0 +1,98 @@
+//! Oracle tests of the packed fast path: a packed update is exactly the canonical form of the
+//! general product update (whole and by outcome), packing round-trips through models, and
+//! evaluation on packed words agrees with evaluation on the model.
+
+mod common;
+
+use common::*;
+use del_core::{
+    ModelErrorKind, ObservabilitySemantics, PackedCache, PackedState, PackedUpdate, UpdateConfig,
+    Vocabulary, PACKED_MAX_WORLDS,
+};
+use proptest::prelude::*;
+use std::sync::Arc;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn a_packed_update_is_the_canonical_form_of_the_update(
+        m in arb_model(24),
+        action in arb_event_model(),
+        split in any::<bool>(),
+        per_world in any::<bool>(),
+    ) {
+        let semantics = if per_world {
+            ObservabilitySemantics::PerWorld
+        } else {
+            ObservabilitySemantics::AtDesignated
+        };
+        let config = UpdateConfig::new().with_observability(semantics);
+        let general = m.update_with(&action, config).unwrap();
+        let mut cache = PackedCache::new();
+        let packed = m.prepare().packed_update(&action, config, split, &mut cache).unwrap();
+        let Some(update) = general else {
+            prop_assert_eq!(packed, PackedUpdate::NotApplicable);
+            return Ok(());
+        };
+        if update.model.num_worlds() > PACKED_MAX_WORLDS {
+            prop_assert_eq!(packed, PackedUpdate::TooLarge);
+            return Ok(());
+        }
+        prop_assert_eq!(packed, PackedUpdate::Packed);
+        let expected = PackedState::from_canonical(&update.model.canonical()).unwrap();
+        prop_assert_eq!(cache.whole(), expected.as_packed_ref());
+        let outcomes: Vec<_> = cache.outcomes().map(|(e, p)| (e, p.to_state())).collect();
+        if split {
+            let expected: Vec<_> = update
+                .outcomes()
+                .into_iter()
+                .map(|o| (o.event, PackedState::of_model(&o.model).unwrap()))
+                .collect();
+            prop_assert_eq!(outcomes, expected);
+        } else {
+            prop_assert!(outcomes.is_empty());
+        }
+    }
+
+    #[test]
+    fn packing_round_trips_through_the_canonical_model(m in arb_model(40)) {
+        let canonical = m.canonical();
+        let Some(packed) = PackedState::from_canonical(&canonical) else {
+            prop_assert!(canonical.model().num_worlds() > PACKED_MAX_WORLDS);
+            return Ok(());
+        };
+        let unpacked = packed.to_model(m.vocab()).unwrap();
+        let expected = canonical.model();
+        prop_assert_eq!(unpacked.num_worlds(), expected.num_worlds());
+        prop_assert_eq!(unpacked.designated(), expected.designated());
+        prop_assert_eq!(unpacked.valuations(), expected.valuations());
+        for a in expected.vocab().agents() {
+            prop_assert_eq!(unpacked.relation(a), expected.relation(a));
+        }
+        prop_assert_eq!(PackedState::of_model(&unpacked), Some(packed));
+    }
+
+    #[test]
+    fn evaluation_on_packed_words_agrees_with_the_model(m in arb_model(30), f in arb_formula()) {
+        let packed = PackedState::of_model(&m).unwrap();
+        let mut cache = PackedCache::new();
+        prop_assert_eq!(
+            packed.as_packed_ref().satisfies(m.vocab(), &f, &mut cache).unwrap(),
+            m.satisfies(&f).unwrap()
+        );
+    }
+}
+
+#[test]
+fn unpacking_over_another_vocabulary_is_a_typed_error() {
+    let mut b = del_core::ModelBuilder::new(vocab());
+    let w = b.add_world([]);
+    b.designate(w);
+    let m = b.build().unwrap();
+    let packed = PackedState::of_model(&m).unwrap();
+    let other = Arc::new(Vocabulary::with_names(["a"], ["p"]).unwrap());
+    let error = packed.to_model(&other).unwrap_err();
+    assert_eq!(*error.kind(), ModelErrorKind::VocabularyMismatch);
+    assert!(error.to_string().contains("3 agents"), "{error}");
+}
