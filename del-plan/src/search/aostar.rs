@@ -71,18 +71,16 @@ impl<'t> Graph<'t> {
         }
         self.space.stats.expansions += 1;
         let mut ands = Vec::new();
-        for action in 0..self.space.task().actions.len() {
-            if let Some(applied) = self.space.apply(state, action, true)? {
-                // An action whose every outcome is the state itself achieves nothing.
-                if applied.outcomes.iter().all(|&(_, o)| o == state) {
-                    continue;
-                }
+        self.space.expand(state, true, |_, applied| {
+            // An action whose every outcome is the state itself achieves nothing.
+            if applied.outcomes.iter().any(|&(_, o)| o != state) {
                 ands.push(AndNode {
-                    action,
+                    action: applied.action,
                     outcomes: applied.outcomes,
                 });
             }
-        }
+            Ok(false)
+        })?;
         self.ands[state] = Some(ands);
         self.expanded.push(state);
         self.grow()

@@ -46,7 +46,7 @@ pub(super) fn search(
     let mut open = BinaryHeap::new();
     let mut counter = 0usize;
     open.push(Reverse((
-        priority(weighting, 0, 1, &conjuncts, &space, 0)?,
+        priority(weighting, 0, 1, &conjuncts, &mut space, 0)?,
         counter,
         0usize,
     )));
@@ -85,16 +85,15 @@ fn priority(
     g: usize,
     admissible_h: usize,
     conjuncts: &[Formula],
-    space: &StateSpace<'_>,
+    space: &mut StateSpace<'_>,
     state: usize,
 ) -> Result<usize, SearchError> {
     Ok(match weighting {
         Weighting::Astar => g + admissible_h,
         Weighting::Greedy => {
-            let model = space.model(state);
             let mut failing = 0;
             for conjunct in conjuncts {
-                if !model.satisfies(conjunct)? {
+                if !space.satisfies(state, conjunct)? {
                     failing += 1;
                 }
             }

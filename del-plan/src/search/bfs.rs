@@ -55,20 +55,20 @@ pub(super) fn expand_new(
     mut visit: impl FnMut(&mut StateSpace<'_>, usize) -> Result<bool, SearchError>,
 ) -> Result<Option<usize>, SearchError> {
     space.stats.expansions += 1;
-    for (action, update) in space.updates_at(state)?.iter().enumerate() {
-        let Some(update) = update else {
-            continue;
-        };
-        let next = space.intern_whole(update);
+    let mut found = None;
+    space.expand(state, false, |space, applied| {
+        let next = applied.whole;
         if next < parent.len() {
-            continue;
+            return Ok(false);
         }
-        parent.push((state, action));
+        parent.push((state, applied.action));
         if visit(space, next)? {
-            return Ok(Some(next));
+            found = Some(next);
+            return Ok(true);
         }
-    }
-    Ok(None)
+        Ok(false)
+    })?;
+    Ok(found)
 }
 
 /// The actions along the parent links from state 0 to `end`.

@@ -5,17 +5,19 @@ use super::invariants::Invariants;
 use super::{PlannerConfig, SearchError, Semantics, Stats, StopReason};
 use crate::ground_task::GroundTask;
 use del_core::{
-    AgentId, CanonicalState, CheckError, EventId, EventModel, Formula, KripkeModel, PreparedModel,
-    Update, UpdateConfig, WorldId, WorldSet,
+    AgentId, CanonicalState, CheckError, EventId, EventModel, Formula, KripkeModel, PackedCache,
+    PackedRef, PackedState, PackedUpdate, PreparedModel, UpdateConfig, WorldId, WorldSet,
 };
 use rustc_hash::FxHashMap;
+use std::borrow::Cow;
+use std::rc::Rc;
 use std::time::Instant;
 
 /// What happened when an action was tried at a state.
 #[derive(Clone, Debug)]
 pub enum StepResult {
     /// The action was applied.
-    Applied(Update),
+    Applied(del_core::Update),
     /// Some designated worlds admit no designated event.
     NotApplicable {
         /// Those worlds.
@@ -96,12 +98,7 @@ fn unfounded_worlds(
     model: &KripkeModel,
     action: &EventModel,
 ) -> Result<Option<Unfounded>, CheckError> {
-    let mut strictly = WorldSet::empty(model.num_worlds());
-    for e in action.designated().iter() {
-        strictly.union_with(&model.strict_extension(action.event(e).precondition())?);
-    }
-    let mut failing = model.designated().clone();
-    failing.difference_with(&strictly);
+    let failing = strictly_failing(model, action)?;
     if failing.is_empty() {
         return Ok(None);
     }
@@ -111,6 +108,17 @@ fn unfounded_worlds(
         .map(|e| action.event(e).precondition())
         .collect();
     Ok(Some(blame(model, &failing, &preconditions)?))
+}
+
+/// The designated worlds at which no designated event's precondition holds on true knowledge.
+fn strictly_failing(model: &KripkeModel, action: &EventModel) -> Result<WorldSet, CheckError> {
+    let mut strictly = WorldSet::empty(model.num_worlds());
+    for e in action.designated().iter() {
+        strictly.union_with(&model.strict_extension(action.event(e).precondition())?);
+    }
+    let mut failing = model.designated().clone();
+    failing.difference_with(&strictly);
+    Ok(failing)
 }
 
 /// The agents whose vacuous or false knowledge makes `formulas` hold at `failing`.
@@ -218,12 +226,96 @@ pub struct Applied {
     pub action: usize,
     /// The state after the action, all outcomes together (what a sequential plan reaches).
     pub whole: usize,
-    /// One state per outcome (what an executor that observes the event reaches).
+    /// One state per outcome (what an executor that observes the event reaches); empty when
+    /// the action was applied without splitting.
     pub outcomes: Vec<(EventId, usize)>,
 }
 
 /// The end of a chain of states with equal hashes.
 const NO_STATE: usize = usize::MAX;
+
+/// A stored state: packed when its canonical form has at most
+/// [`PACKED_MAX_WORLDS`](del_core::PACKED_MAX_WORLDS) worlds (nearly every state a planner
+/// meets), the general canonical form otherwise. Which one depends only on the state, so
+/// equal states are always stored alike and compare equal.
+#[derive(Debug)]
+enum Stored {
+    Packed(PackedState),
+    General(Box<CanonicalState>),
+}
+
+/// The distinct states met, in order, with duplicate detection by canonical hash.
+#[derive(Debug, Default)]
+struct StateTable {
+    states: Vec<Stored>,
+    /// The first state met with each hash; the others with that hash follow it through
+    /// `next_same_hash` (one map entry per hash, no list per hash).
+    first_of_hash: FxHashMap<u64, usize>,
+    /// For each state, the next state with the same hash, or `NO_STATE`.
+    next_same_hash: Vec<usize>,
+    /// Whether the goal holds at each state, once tested.
+    goal: Vec<Option<bool>>,
+}
+
+impl StateTable {
+    /// The state with `hash` for which `same` holds, or the last state with that hash.
+    fn find(&self, hash: u64, same: impl Fn(&Stored) -> bool) -> Result<usize, Option<usize>> {
+        let mut last_with_hash = None;
+        let mut at = self.first_of_hash.get(&hash).copied();
+        while let Some(id) = at {
+            if same(&self.states[id]) {
+                return Ok(id);
+            }
+            last_with_hash = Some(id);
+            at = Some(self.next_same_hash[id]).filter(|&next| next != NO_STATE);
+        }
+        Err(last_with_hash)
+    }
+
+    fn push(&mut self, hash: u64, last_with_hash: Option<usize>, state: Stored) -> usize {
+        let id = self.states.len();
+        match last_with_hash {
+            Some(last) => self.next_same_hash[last] = id,
+            None => {
+                self.first_of_hash.insert(hash, id);
+            }
+        }
+        self.next_same_hash.push(NO_STATE);
+        self.states.push(state);
+        self.goal.push(None);
+        id
+    }
+
+    /// The id of a packed state, adding it (its one allocation) if new; `(id, is_new)`.
+    fn intern_packed(&mut self, packed: PackedRef<'_>) -> (usize, bool) {
+        let hash = packed.hash_value();
+        let same = |s: &Stored| matches!(s, Stored::Packed(p) if p.as_packed_ref() == packed);
+        match self.find(hash, same) {
+            Ok(id) => (id, false),
+            Err(last) => (
+                self.push(hash, last, Stored::Packed(packed.to_state())),
+                true,
+            ),
+        }
+    }
+
+    /// The id of `model`'s canonical state, adding it if new; `(id, is_new)`.
+    fn intern_model(&mut self, model: &KripkeModel) -> (usize, bool) {
+        let canonical = model.canonical();
+        if let Some(packed) = PackedState::from_canonical(&canonical) {
+            return self.intern_packed(packed.as_packed_ref());
+        }
+        let hash = canonical.hash_value();
+        let same = |s: &Stored| matches!(s, Stored::General(g) if **g == canonical);
+        match self.find(hash, same) {
+            Ok(id) => (id, false),
+            Err(last) => (
+                self.push(hash, last, Stored::General(Box::new(canonical))),
+                true,
+            ),
+        }
+    }
+}
 
 /// Canonical states, numbered in the order they were met.
 #[derive(Debug)]
@@ -231,16 +323,12 @@ pub struct StateSpace<'t> {
     task: &'t GroundTask,
     config: PlannerConfig,
     started: Instant,
-    states: Vec<CanonicalState>,
-    /// The first state met with each canonical hash; the others with that hash follow it
-    /// through `next_same_hash` (one map entry per hash, no list per hash).
-    first_of_hash: FxHashMap<u64, usize>,
-    /// For each state, the next state with the same hash, or `NO_STATE`.
-    next_same_hash: Vec<usize>,
-    goal: Vec<Option<bool>>,
+    table: StateTable,
     /// The task's actions with postconditions partially evaluated over its invariant atoms:
     /// what updates apply (their results are the same).
-    actions: Vec<EventModel>,
+    actions: Rc<[EventModel]>,
+    /// Scratch space of packed updates and packed goal tests.
+    cache: PackedCache,
     /// The statistics so far.
     pub stats: Stats,
 }
@@ -253,11 +341,9 @@ impl<'t> StateSpace<'t> {
             task,
             config,
             started: Instant::now(),
-            states: Vec::new(),
-            first_of_hash: FxHashMap::default(),
-            next_same_hash: Vec::new(),
-            goal: Vec::new(),
-            actions: simplified_actions(task),
+            table: StateTable::default(),
+            actions: simplified_actions(task).into(),
+            cache: PackedCache::new(),
             stats: Stats::default(),
         };
         space.intern(&task.initial);
@@ -270,49 +356,53 @@ impl<'t> StateSpace<'t> {
         self.task
     }
 
-    /// The canonical model of state `id`.
+    /// The canonical model of state `id` (built from its packed form for the states stored
+    /// so).
     #[must_use]
-    pub fn model(&self, id: usize) -> &KripkeModel {
-        self.states[id].model()
+    pub fn model(&self, id: usize) -> Cow<'_, KripkeModel> {
+        match &self.table.states[id] {
+            Stored::Packed(packed) => Cow::Owned(
+                packed
+                    .to_model(&self.task.vocab)
+                    .expect("states are packed over the task's vocabulary"),
+            ),
+            Stored::General(canonical) => Cow::Borrowed(canonical.model()),
+        }
     }
 
     /// The number of distinct states met.
     #[must_use]
     pub fn len(&self) -> usize {
-        self.states.len()
+        self.table.states.len()
     }
 
     /// Whether no state was met (never: the initial state is state 0).
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.states.is_empty()
+        self.table.states.is_empty()
     }
 
     /// The id of `model`'s canonical state, adding it if new; returns `(id, is_new)`.
     pub fn intern(&mut self, model: &KripkeModel) -> (usize, bool) {
-        let canonical = model.canonical();
-        let hash = canonical.hash_value();
-        let mut last_with_hash = None;
-        let mut at = self.first_of_hash.get(&hash).copied();
-        while let Some(id) = at {
-            if self.states[id] == canonical {
-                return (id, false);
+        let interned = self.table.intern_model(model);
+        self.stats.states = self.len();
+        interned
+    }
+
+    /// Whether `formula` holds at every designated world of state `id`, in plain DEL.
+    ///
+    /// # Errors
+    ///
+    /// A formula that does not fit the vocabulary.
+    pub fn satisfies(&mut self, id: usize, formula: &Formula) -> Result<bool, CheckError> {
+        match &self.table.states[id] {
+            Stored::Packed(packed) => {
+                packed
+                    .as_packed_ref()
+                    .satisfies(&self.task.vocab, formula, &mut self.cache)
             }
-            last_with_hash = Some(id);
-            at = Some(self.next_same_hash[id]).filter(|&next| next != NO_STATE);
+            Stored::General(canonical) => canonical.model().satisfies(formula),
         }
-        let id = self.states.len();
-        match last_with_hash {
-            Some(last) => self.next_same_hash[last] = id,
-            None => {
-                self.first_of_hash.insert(hash, id);
-            }
-        }
-        self.next_same_hash.push(NO_STATE);
-        self.states.push(canonical);
-        self.goal.push(None);
-        self.stats.states = self.states.len();
-        (id, true)
     }
 
     /// Whether the goal holds at state `id` (memoised).
@@ -321,22 +411,31 @@ impl<'t> StateSpace<'t> {
     ///
     /// A goal that does not fit the vocabulary.
     pub fn is_goal(&mut self, id: usize) -> Result<bool, CheckError> {
-        if let Some(known) = self.goal[id] {
+        if let Some(known) = self.table.goal[id] {
             return Ok(known);
         }
-        let holds = goal_holds(
-            self.states[id].model(),
-            &self.task.goal,
-            self.config.semantics(),
-        )?;
-        self.goal[id] = Some(holds);
+        // Where every relation is reflexive the strict reading is the plain one, which the
+        // packed words can answer without building the model.
+        let plain = match &self.table.states[id] {
+            Stored::Packed(packed) => {
+                self.config.semantics() == Semantics::Lenient
+                    || packed.as_packed_ref().all_reflexive()
+            }
+            Stored::General(_) => false,
+        };
+        let holds = if plain {
+            self.satisfies(id, &self.task.goal)?
+        } else {
+            goal_holds(&self.model(id), &self.task.goal, self.config.semantics())?
+        };
+        self.table.goal[id] = Some(holds);
         Ok(holds)
     }
 
     /// Applies action `action` at state `id`, or `None` if it is not applicable (or, in strict
-    /// semantics, applicable only vacuously). With `split`, each outcome becomes a state of its
-    /// own (for conditional planning); without, only the whole result does. Counts one
-    /// generation per successor state.
+    /// semantics, applicable only on unfounded knowledge). With `split`, each outcome becomes
+    /// a state of its own (for conditional planning); without, only the whole result does.
+    /// Counts one generation per successor state.
     ///
     /// # Errors
     ///
@@ -347,79 +446,106 @@ impl<'t> StateSpace<'t> {
         action: usize,
         split: bool,
     ) -> Result<Option<Applied>, SearchError> {
-        let event_model = &self.actions[action];
-        let StepResult::Applied(update) = step(
-            self.states[id].model(),
-            event_model,
-            self.config.semantics(),
-            self.task.update,
-        )?
-        else {
-            return Ok(None);
-        };
-        let (whole, _) = self.intern(&update.model);
-        if !split {
-            self.stats.generations += 1;
-            return Ok(Some(Applied {
-                action,
-                whole,
-                outcomes: Vec::new(),
-            }));
-        }
-        let outcomes = update.outcomes();
-        let mut ids = Vec::with_capacity(outcomes.len());
-        if outcomes.len() == 1 {
-            ids.push((outcomes[0].event, whole));
-        } else {
-            for outcome in &outcomes {
-                let (o, _) = self.intern(&outcome.model);
-                ids.push((outcome.event, o));
-            }
-        }
-        self.stats.generations += ids.len();
-        Ok(Some(Applied {
-            action,
-            whole,
-            outcomes: ids,
-        }))
+        let model = self.model(id).into_owned();
+        let prepared = model.prepare();
+        let actions = Rc::clone(&self.actions);
+        self.apply_prepared(&prepared, action, &actions[action], split)
     }
 
-    /// Applies every action at state `id`, in action order, and keeps each result
-    /// (`None` where the action is not applicable) without interning it: the state's model is
-    /// prepared once for all the actions. [`intern_whole`](Self::intern_whole) then interns
-    /// them one at a time, so a search can stop at a goal with the same states as
-    /// [`apply`](Self::apply) action by action would have met.
+    /// Applies every action at state `id`, in action order, as [`apply`](Self::apply) does,
+    /// with the state's model prepared once for all of them, and hands each result to `visit`
+    /// as soon as it is interned; `visit` says whether to stop. Returns whether it stopped.
     ///
     /// # Errors
     ///
-    /// A malformed action.
-    pub fn updates_at(&self, id: usize) -> Result<Vec<Option<Update>>, SearchError> {
-        let prepared = self.states[id].model().prepare();
-        self.actions
-            .iter()
-            .map(|action| {
-                let result =
-                    step_prepared(&prepared, action, self.config.semantics(), self.task.update)?;
-                Ok(match result {
-                    StepResult::Applied(update) => Some(update),
-                    _ => None,
-                })
-            })
-            .collect()
+    /// A malformed action, or what `visit` returns.
+    pub fn expand(
+        &mut self,
+        id: usize,
+        split: bool,
+        mut visit: impl FnMut(&mut Self, Applied) -> Result<bool, SearchError>,
+    ) -> Result<bool, SearchError> {
+        let model = self.model(id).into_owned();
+        let prepared = model.prepare();
+        let actions = Rc::clone(&self.actions);
+        for (action, event_model) in actions.iter().enumerate() {
+            if let Some(applied) = self.apply_prepared(&prepared, action, event_model, split)? {
+                if visit(self, applied)? {
+                    return Ok(true);
+                }
+            }
+        }
+        Ok(false)
     }
 
-    /// Interns the whole result of an update from [`updates_at`](Self::updates_at), counting
-    /// one generation (as [`apply`](Self::apply) without `split`); returns the state's id.
-    pub fn intern_whole(&mut self, update: &Update) -> usize {
-        self.stats.generations += 1;
-        self.intern(&update.model).0
+    /// [`apply`](Self::apply) at a prepared model: the packed update when the state and the
+    /// product are small enough, the general one (interned through its canonical form)
+    /// otherwise.
+    fn apply_prepared(
+        &mut self,
+        prepared: &PreparedModel<'_>,
+        action: usize,
+        event_model: &EventModel,
+        split: bool,
+    ) -> Result<Option<Applied>, SearchError> {
+        let model = prepared.model();
+        // Strict applicability implies plain applicability, so a state where the action is
+        // refused strictly costs no product at all.
+        if self.config.semantics() == Semantics::Strict
+            && !all_reflexive(model)
+            && !strictly_failing(model, event_model)?.is_empty()
+        {
+            return Ok(None);
+        }
+        let (whole, outcomes) =
+            match prepared.packed_update(event_model, self.task.update, split, &mut self.cache)? {
+                PackedUpdate::NotApplicable => return Ok(None),
+                PackedUpdate::Packed => {
+                    let (whole, _) = self.table.intern_packed(self.cache.whole());
+                    let mut outcomes = Vec::new();
+                    if split {
+                        for (event, packed) in self.cache.outcomes() {
+                            outcomes.push((event, self.table.intern_packed(packed).0));
+                        }
+                    }
+                    (whole, outcomes)
+                }
+                PackedUpdate::TooLarge => {
+                    let Some(update) = prepared.update_with(event_model, self.task.update)? else {
+                        return Ok(None);
+                    };
+                    let (whole, _) = self.table.intern_model(&update.model);
+                    let mut outcomes = Vec::new();
+                    if split {
+                        let split_up = update.outcomes();
+                        if let [only] = &split_up[..] {
+                            outcomes.push((only.event, whole));
+                        } else {
+                            for outcome in &split_up {
+                                outcomes.push((
+                                    outcome.event,
+                                    self.table.intern_model(&outcome.model).0,
+                                ));
+                            }
+                        }
+                    }
+                    (whole, outcomes)
+                }
+            };
+        self.stats.states = self.len();
+        self.stats.generations += if split { outcomes.len() } else { 1 };
+        Ok(Some(Applied {
+            action,
+            whole,
+            outcomes,
+        }))
     }
 
     /// The limit that has been passed, if any.
     #[must_use]
     pub fn exceeded(&self) -> Option<StopReason> {
         if let Some(limit) = self.config.node_limit {
-            if self.states.len() > limit {
+            if self.len() > limit {
                 return Some(StopReason::NodeLimit(limit));
             }
         }
