@@ -72,7 +72,10 @@ pub use formula::{Formula, Group};
 pub use frames::{EmptyRelation, FrameProperties, Guard, VacuousKnowledge};
 pub use ids::{AgentId, AtomId, EventId, FrameId, WorldId};
 pub use model::{KripkeModel, ModelBuilder, Relation, Valuations};
-pub use packed::{PackedCache, PackedRef, PackedState, PackedUpdate, PACKED_MAX_WORLDS};
+pub use packed::{
+    PackedAction, PackedCache, PackedRef, PackedState, PackedUpdate, PreparedPacked,
+    PACKED_MAX_WORLDS,
+};
 pub use sets::{DenseId, EventSet, IdSet, WorldSet};
 pub use table::{
     trace, AtomFamily, KnowledgeRow, KnowledgeTable, TraceError, TraceStep, Viewpoint,

@@ -281,6 +281,11 @@ impl Valuations {
         }
     }
 
+    /// Every world's valuation, one after the other.
+    pub(crate) fn as_words(&self) -> &[u64] {
+        &self.words
+    }
+
     /// The number of words per world.
     #[must_use]
     pub fn stride(&self) -> usize {

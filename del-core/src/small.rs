@@ -106,13 +106,20 @@ impl WordIndex {
         self.num_agents = successors.len() / num_worlds.max(1);
     }
 
+    /// The extension of an atom.
+    #[inline]
+    pub(crate) fn atom(&self, atom: crate::ids::AtomId) -> u64 {
+        self.atoms[atom.index()]
+    }
+
     /// The successor set of `agent` at world `w`.
     #[inline]
     pub(crate) fn successors_of(&self, agent: usize, w: usize) -> u64 {
         self.successors[agent * self.num_worlds + w]
     }
 
-    fn full(&self) -> u64 {
+    /// Every world of the model, as a word.
+    pub(crate) fn full(&self) -> u64 {
         if self.num_worlds == 64 {
             u64::MAX
         } else {

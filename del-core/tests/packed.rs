@@ -6,8 +6,8 @@ mod common;
 
 use common::*;
 use del_core::{
-    ModelErrorKind, ObservabilitySemantics, PackedCache, PackedState, PackedUpdate, UpdateConfig,
-    Vocabulary, PACKED_MAX_WORLDS,
+    ModelErrorKind, ObservabilitySemantics, PackedAction, PackedCache, PackedState, PackedUpdate,
+    UpdateConfig, Vocabulary, PACKED_MAX_WORLDS,
 };
 use proptest::prelude::*;
 use std::sync::Arc;
@@ -30,7 +30,8 @@ proptest! {
         let config = UpdateConfig::new().with_observability(semantics);
         let general = m.update_with(&action, config).unwrap();
         let mut cache = PackedCache::new();
-        let packed = m.prepare().packed_update(&action, config, split, &mut cache).unwrap();
+        let compiled = PackedAction::new(action.clone());
+        let packed = m.prepare().packed_update(&compiled, config, split, &mut cache).unwrap();
         let Some(update) = general else {
             prop_assert_eq!(packed, PackedUpdate::NotApplicable);
             return Ok(());
@@ -52,6 +53,29 @@ proptest! {
             prop_assert_eq!(outcomes, expected);
         } else {
             prop_assert!(outcomes.is_empty());
+        }
+    }
+
+    #[test]
+    fn a_packed_update_of_a_packed_state_is_that_of_its_model(
+        m in arb_model(24),
+        action in arb_event_model(),
+        split in any::<bool>(),
+    ) {
+        // The same cache serves both, as a planner's does, so stale scratch would show.
+        let mut cache = PackedCache::new();
+        let compiled = PackedAction::new(action);
+        let state = PackedState::of_model(&m).unwrap();
+        let model = state.to_model(m.vocab()).unwrap();
+        let config = UpdateConfig::new();
+        let from_model = model.prepare().packed_update(&compiled, config, split, &mut cache).unwrap();
+        let expected = (cache.whole().to_state(), cache.outcomes().map(|(e, p)| (e, p.to_state())).collect::<Vec<_>>());
+        let prepared = state.as_packed_ref().prepare(m.vocab()).unwrap();
+        let from_packed = prepared.packed_update(&compiled, config, split, &mut cache).unwrap();
+        prop_assert_eq!(from_packed, from_model);
+        if from_packed == PackedUpdate::Packed {
+            prop_assert_eq!(cache.whole().to_state(), expected.0);
+            prop_assert_eq!(cache.outcomes().map(|(e, p)| (e, p.to_state())).collect::<Vec<_>>(), expected.1);
         }
     }
 

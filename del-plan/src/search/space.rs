@@ -5,12 +5,14 @@ use super::invariants::Invariants;
 use super::{PlannerConfig, SearchError, Semantics, Stats, StopReason};
 use crate::ground_task::GroundTask;
 use del_core::{
-    AgentId, CanonicalState, CheckError, EventId, EventModel, Formula, KripkeModel, PackedCache,
-    PackedRef, PackedState, PackedUpdate, PreparedModel, UpdateConfig, WorldId, WorldSet,
+    AgentId, CanonicalState, CheckError, EventId, EventModel, Formula, KripkeModel, PackedAction,
+    PackedCache, PackedRef, PackedState, PackedUpdate, PreparedModel, PreparedPacked, UpdateConfig,
+    Vocabulary, WorldId, WorldSet,
 };
 use rustc_hash::FxHashMap;
 use std::borrow::Cow;
-use std::rc::Rc;
+use std::cell::OnceCell;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// What happened when an action was tried at a state.
@@ -317,6 +319,47 @@ impl StateTable {
     }
 }
 
+/// A state being expanded, prepared once for all the actions.
+// There is one per expansion, on the stack: boxing the larger variant would cost more than
+// the space it saves.
+#[allow(clippy::large_enum_variant)]
+enum At<'a> {
+    /// A packed state; its model is built only if strict semantics or a product too large
+    /// to pack asks for it.
+    Packed {
+        prepared: PreparedPacked<'a>,
+        state: &'a PackedState,
+        vocab: &'a Arc<Vocabulary>,
+        model: OnceCell<KripkeModel>,
+    },
+    Model(PreparedModel<'a>),
+}
+
+impl At<'_> {
+    fn model(&self) -> &KripkeModel {
+        match self {
+            At::Packed {
+                state,
+                vocab,
+                model,
+                ..
+            } => model.get_or_init(|| {
+                state
+                    .to_model(vocab)
+                    .expect("states are packed over the task's vocabulary")
+            }),
+            At::Model(prepared) => prepared.model(),
+        }
+    }
+
+    fn all_reflexive(&self) -> bool {
+        match self {
+            At::Packed { state, .. } => state.as_packed_ref().all_reflexive(),
+            At::Model(prepared) => all_reflexive(prepared.model()),
+        }
+    }
+}
+
 /// Canonical states, numbered in the order they were met.
 #[derive(Debug)]
 pub struct StateSpace<'t> {
@@ -324,9 +367,9 @@ pub struct StateSpace<'t> {
     config: PlannerConfig,
     started: Instant,
     table: StateTable,
-    /// The task's actions with postconditions partially evaluated over its invariant atoms:
-    /// what updates apply (their results are the same).
-    actions: Rc<[EventModel]>,
+    /// The task's actions with postconditions partially evaluated over its invariant atoms
+    /// (what updates apply: their results are the same), compiled for packed updates.
+    actions: Arc<[PackedAction]>,
     /// Scratch space of packed updates and packed goal tests.
     cache: PackedCache,
     /// The statistics so far.
@@ -342,7 +385,10 @@ impl<'t> StateSpace<'t> {
             config,
             started: Instant::now(),
             table: StateTable::default(),
-            actions: simplified_actions(task).into(),
+            actions: simplified_actions(task)
+                .into_iter()
+                .map(PackedAction::new)
+                .collect(),
             cache: PackedCache::new(),
             stats: Stats::default(),
         };
@@ -446,15 +492,17 @@ impl<'t> StateSpace<'t> {
         action: usize,
         split: bool,
     ) -> Result<Option<Applied>, SearchError> {
-        let model = self.model(id).into_owned();
-        let prepared = model.prepare();
-        let actions = Rc::clone(&self.actions);
-        self.apply_prepared(&prepared, action, &actions[action], split)
+        let mut applied = None;
+        self.expand_actions(id, split, action..action + 1, |_, result| {
+            applied = Some(result);
+            Ok(true)
+        })?;
+        Ok(applied)
     }
 
     /// Applies every action at state `id`, in action order, as [`apply`](Self::apply) does,
-    /// with the state's model prepared once for all of them, and hands each result to `visit`
-    /// as soon as it is interned; `visit` says whether to stop. Returns whether it stopped.
+    /// with the state prepared once for all of them, and hands each result to `visit` as soon
+    /// as it is interned; `visit` says whether to stop. Returns whether it stopped.
     ///
     /// # Errors
     ///
@@ -463,13 +511,44 @@ impl<'t> StateSpace<'t> {
         &mut self,
         id: usize,
         split: bool,
+        visit: impl FnMut(&mut Self, Applied) -> Result<bool, SearchError>,
+    ) -> Result<bool, SearchError> {
+        self.expand_actions(id, split, 0..self.actions.len(), visit)
+    }
+
+    fn expand_actions(
+        &mut self,
+        id: usize,
+        split: bool,
+        actions: std::ops::Range<usize>,
         mut visit: impl FnMut(&mut Self, Applied) -> Result<bool, SearchError>,
     ) -> Result<bool, SearchError> {
-        let model = self.model(id).into_owned();
-        let prepared = model.prepare();
-        let actions = Rc::clone(&self.actions);
-        for (action, event_model) in actions.iter().enumerate() {
-            if let Some(applied) = self.apply_prepared(&prepared, action, event_model, split)? {
+        // The state is copied out of the table, which grows while it is expanded.
+        let vocab = Arc::clone(&self.task.vocab);
+        let compiled = Arc::clone(&self.actions);
+        let copied = match &self.table.states[id] {
+            Stored::Packed(packed) => Stored::Packed(packed.clone()),
+            Stored::General(canonical) => Stored::General(canonical.clone()),
+        };
+        let at = match &copied {
+            Stored::Packed(packed) => At::Packed {
+                prepared: packed
+                    .as_packed_ref()
+                    .prepare(&vocab)
+                    .expect("states are packed over the task's vocabulary"),
+                state: packed,
+                vocab: &vocab,
+                model: OnceCell::new(),
+            },
+            Stored::General(canonical) => At::Model(canonical.model().prepare()),
+        };
+        // Where every relation is reflexive, knowledge is factive and never vacuous, so the
+        // strict reading of a precondition is its plain reading.
+        let check_strictly = self.config.semantics() == Semantics::Strict && !at.all_reflexive();
+        for action in actions {
+            if let Some(applied) =
+                self.apply_at(&at, check_strictly, action, &compiled[action], split)?
+            {
                 if visit(self, applied)? {
                     return Ok(true);
                 }
@@ -478,60 +557,67 @@ impl<'t> StateSpace<'t> {
         Ok(false)
     }
 
-    /// [`apply`](Self::apply) at a prepared model: the packed update when the state and the
+    /// Applies one action at a prepared state: the packed update when the state and the
     /// product are small enough, the general one (interned through its canonical form)
     /// otherwise.
-    fn apply_prepared(
+    fn apply_at(
         &mut self,
-        prepared: &PreparedModel<'_>,
+        at: &At<'_>,
+        check_strictly: bool,
         action: usize,
-        event_model: &EventModel,
+        compiled: &PackedAction,
         split: bool,
     ) -> Result<Option<Applied>, SearchError> {
-        let model = prepared.model();
         // Strict applicability implies plain applicability, so a state where the action is
         // refused strictly costs no product at all.
-        if self.config.semantics() == Semantics::Strict
-            && !all_reflexive(model)
-            && !strictly_failing(model, event_model)?.is_empty()
-        {
+        if check_strictly && !strictly_failing(at.model(), compiled.action())?.is_empty() {
             return Ok(None);
         }
-        let (whole, outcomes) =
-            match prepared.packed_update(event_model, self.task.update, split, &mut self.cache)? {
-                PackedUpdate::NotApplicable => return Ok(None),
-                PackedUpdate::Packed => {
-                    let (whole, _) = self.table.intern_packed(self.cache.whole());
-                    let mut outcomes = Vec::new();
-                    if split {
-                        for (event, packed) in self.cache.outcomes() {
-                            outcomes.push((event, self.table.intern_packed(packed).0));
+        let config = self.task.update;
+        let done = match at {
+            At::Packed { prepared, .. } => {
+                prepared.packed_update(compiled, config, split, &mut self.cache)?
+            }
+            At::Model(prepared) => {
+                prepared.packed_update(compiled, config, split, &mut self.cache)?
+            }
+        };
+        let (whole, outcomes) = match done {
+            PackedUpdate::NotApplicable => return Ok(None),
+            PackedUpdate::Packed => {
+                let (whole, _) = self.table.intern_packed(self.cache.whole());
+                let mut outcomes = Vec::new();
+                if split {
+                    for (event, packed) in self.cache.outcomes() {
+                        outcomes.push((event, self.table.intern_packed(packed).0));
+                    }
+                }
+                (whole, outcomes)
+            }
+            PackedUpdate::TooLarge => {
+                let Some(update) = at
+                    .model()
+                    .prepare()
+                    .update_with(compiled.action(), config)?
+                else {
+                    return Ok(None);
+                };
+                let (whole, _) = self.table.intern_model(&update.model);
+                let mut outcomes = Vec::new();
+                if split {
+                    let split_up = update.outcomes();
+                    if let [only] = &split_up[..] {
+                        outcomes.push((only.event, whole));
+                    } else {
+                        for outcome in &split_up {
+                            outcomes
+                                .push((outcome.event, self.table.intern_model(&outcome.model).0));
                         }
                     }
-                    (whole, outcomes)
                 }
-                PackedUpdate::TooLarge => {
-                    let Some(update) = prepared.update_with(event_model, self.task.update)? else {
-                        return Ok(None);
-                    };
-                    let (whole, _) = self.table.intern_model(&update.model);
-                    let mut outcomes = Vec::new();
-                    if split {
-                        let split_up = update.outcomes();
-                        if let [only] = &split_up[..] {
-                            outcomes.push((only.event, whole));
-                        } else {
-                            for outcome in &split_up {
-                                outcomes.push((
-                                    outcome.event,
-                                    self.table.intern_model(&outcome.model).0,
-                                ));
-                            }
-                        }
-                    }
-                    (whole, outcomes)
-                }
-            };
+                (whole, outcomes)
+            }
+        };
         self.stats.states = self.len();
         self.stats.generations += if split { outcomes.len() } else { 1 };
         Ok(Some(Applied {
