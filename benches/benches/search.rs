@@ -41,9 +41,14 @@ fn load(domain: &Path, problem: &Path, library: Option<&Path>) -> GroundTask {
 /// One expansion of the initial state: the unit of work the planners' times are read in.
 fn expand_initial(task: &GroundTask) -> usize {
     let mut space = StateSpace::new(task, PlannerConfig::new());
-    (0..task.actions.len())
-        .filter_map(|a| space.apply(0, a, true).expect("well-formed task"))
-        .count()
+    let mut applied = 0;
+    space
+        .expand(0, true, |_, _| {
+            applied += 1;
+            Ok(false)
+        })
+        .expect("well-formed task");
+    applied
 }
 
 fn pass_through(c: &mut Criterion) {

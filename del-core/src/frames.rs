@@ -496,6 +496,72 @@ impl KripkeModel {
     }
 }
 
+/// The agents whose relation must be non-empty at a world for `formula` to hold there in the
+/// guarded evaluation with `guard` ([`KripkeModel::guarded_extension`]): if `formula` holds at
+/// `w` on guarded knowledge, each of these agents considers some world possible at `w`.
+///
+/// A syntactic under-approximation: a knowledge modality in a positive position demands its
+/// agents (with [`Guard::Truthful`], its content too, which must hold at `w`), a conjunction
+/// what any conjunct demands, a disjunction what every disjunct demands, and anything else
+/// nothing. A planner uses it to see that a strict goal is out of reach for good: an agent
+/// that considers no world possible at a world still considers none at every world product
+/// update makes of it.
+///
+/// # Example
+///
+/// ```
+/// use del_core::frames::seriality_demanded;
+/// use del_core::{AgentId, AtomId, Formula, Group, Guard};
+///
+/// let (a, b) = (AgentId::new(0), AgentId::new(1));
+/// let p = Formula::atom(AtomId::new(0));
+/// let goal = Formula::common(Group::All, p.clone());
+/// assert_eq!(seriality_demanded(&goal, Guard::Truthful, 2), vec![a, b]);
+/// let either = Formula::or([Formula::knows(a, p.clone()), Formula::knows(b, p)]);
+/// assert!(seriality_demanded(&either, Guard::Truthful, 2).is_empty());
+/// ```
+#[must_use]
+pub fn seriality_demanded(formula: &Formula, guard: Guard, num_agents: usize) -> Vec<AgentId> {
+    fn go(f: &Formula, guard: Guard, num_agents: usize, out: &mut [bool]) {
+        let content = |x: &Formula, out: &mut [bool]| {
+            if guard == Guard::Truthful {
+                go(x, guard, num_agents, out);
+            }
+        };
+        match f {
+            Formula::Knows(a, x) => {
+                out[a.index()] = true;
+                content(x, out);
+            }
+            Formula::KnowsWhether(a, _) => out[a.index()] = true,
+            Formula::Everybody(g, x) | Formula::Distributed(g, x) | Formula::Common(g, x) => {
+                for a in g.members(num_agents) {
+                    out[a.index()] = true;
+                }
+                content(x, out);
+            }
+            Formula::And(fs) => fs.iter().for_each(|x| go(x, guard, num_agents, out)),
+            Formula::Or(fs) if !fs.is_empty() => {
+                let mut common = vec![true; num_agents];
+                for x in fs {
+                    let mut this = vec![false; num_agents];
+                    go(x, guard, num_agents, &mut this);
+                    common.iter_mut().zip(this).for_each(|(c, t)| *c &= t);
+                }
+                out.iter_mut().zip(common).for_each(|(o, c)| *o |= c);
+            }
+            _ => {}
+        }
+    }
+    let mut out = vec![false; num_agents];
+    go(formula, guard, num_agents, &mut out);
+    out.iter()
+        .enumerate()
+        .filter(|&(_, &demanded)| demanded)
+        .map(|(a, _)| AgentId::new(a))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,7 +7,7 @@ mod common;
 
 use common::*;
 use del_core::action_type::public_announcement;
-use del_core::{reference, ActionKind, EventModel, Formula, Group};
+use del_core::{reference, ActionKind, EventModel, Formula, Group, Guard};
 use proptest::prelude::*;
 use std::sync::Arc;
 
@@ -183,6 +183,26 @@ proptest! {
         prop_assert_eq!(parsed.display(&v).to_string(), text);
         if actions.len() <= 1 {
             prop_assert_eq!(parsed, f);
+        }
+    }
+}
+
+proptest! {
+    // Some under-approximations go wrong only on rare shapes (a modality under Kw, say), so
+    // this law gets many small cases.
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #[test]
+    fn guarded_truth_needs_the_seriality_it_is_said_to_demand(
+        m in arb_model(8),
+        f in arb_formula(),
+        truthful in any::<bool>(),
+    ) {
+        let guard = if truthful { Guard::Truthful } else { Guard::Serial };
+        let demanded = del_core::frames::seriality_demanded(&f, guard, AGENTS);
+        for w in m.guarded_extension(&f, guard).unwrap().iter() {
+            for &a in &demanded {
+                prop_assert!(!m.successors(a, w).is_empty(), "{a} at {w}");
+            }
         }
     }
 }

@@ -329,3 +329,23 @@ fn plank_scoping_reproduces_the_published_grapevine_plan() {
         String::from_utf8_lossy(&out.stdout)
     );
 }
+
+#[test]
+fn a_strict_goal_out_of_reach_for_good_is_proved_unsolvable_before_search() {
+    // Selective-Communication's problem gives B no relation and asks for [C. All] (info):
+    // strictly, B's knowledge is vacuous in every state the task can reach.
+    let out = with_task(
+        "plan",
+        &corpus("domains/Selective-Communication/sc.epddl"),
+        &corpus("domains/Selective-Communication/instances/problem_1.epddl"),
+        &["--strategy", "bfs"],
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("unsolvable: the goal needs B's knowledge at the designated worlds"),
+        "{stdout}"
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("0 expansions"), "{stderr}");
+}

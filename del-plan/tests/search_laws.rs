@@ -7,7 +7,9 @@ use del_core::{
     AgentId, AtomId, Event, EventModel, Formula, KripkeModel, ModelBuilder, Vocabulary, WorldId,
 };
 use del_plan::ground_task::GroundTask;
-use del_plan::search::{goal_holds, step, Outcome, Planner, PlannerConfig, Semantics, StepResult};
+use del_plan::search::{
+    goal_holds, step, strict_dead_end, Outcome, Planner, PlannerConfig, Semantics, StepResult,
+};
 use del_plan::validate::{validate_policy, validate_sequence, Step};
 use proptest::prelude::*;
 use std::sync::{Arc, OnceLock};
@@ -40,21 +42,27 @@ fn arb_formula() -> impl Strategy<Value = Formula> {
     ]
 }
 
-/// A random initial S5 state over 1 to 4 worlds.
+/// A random initial S5 state over 1 to 4 worlds; in one case out of four, agent 0 considers
+/// no world possible at the actual world (as agent B in Selective-Communication), so that
+/// strict dead ends are met.
 fn arb_initial() -> impl Strategy<Value = KripkeModel> {
     (1usize..=4).prop_flat_map(|n| {
         (
             prop::collection::vec(prop::collection::vec(any::<bool>(), ATOMS), n),
             prop::collection::vec(prop::collection::vec(0..2usize, n), AGENTS),
             0..n,
+            prop::bool::weighted(0.25),
         )
-            .prop_map(move |(vals, labels, actual)| {
+            .prop_map(move |(vals, labels, actual, silent)| {
                 let mut b = ModelBuilder::new(vocab());
                 for val in &vals {
                     b.add_world((0..ATOMS).filter(|&k| val[k]).map(AtomId::new));
                 }
                 for (a, label) in labels.iter().enumerate() {
                     for x in 0..n {
+                        if silent && a == 0 && x == actual {
+                            continue;
+                        }
                         for y in 0..n {
                             if label[x] == label[y] {
                                 b.add_edge(AgentId::new(a), WorldId::new(x), WorldId::new(y));
@@ -287,6 +295,9 @@ proptest! {
             Outcome::Unsolvable => prop_assert_eq!(expected, None),
             Outcome::Stopped(reason) => prop_assert!(false, "stopped: {}", reason),
         }
+        if !lenient && strict_dead_end(&task).is_some() {
+            prop_assert_eq!(expected, None, "a dead end with a policy");
+        }
     }
 
     #[test]
@@ -313,6 +324,9 @@ proptest! {
             }
             Outcome::Unsolvable => prop_assert_eq!(expected, None),
             Outcome::Stopped(reason) => prop_assert!(false, "stopped: {}", reason),
+        }
+        if !lenient && strict_dead_end(&task).is_some() {
+            prop_assert_eq!(expected, None, "a dead end with a plan");
         }
     }
 }

@@ -174,6 +174,9 @@ pub(super) fn search(
     if graph.space.is_goal(0)? {
         return Ok((Outcome::Solved(Policy::default()), graph.space.finish()));
     }
+    if graph.space.dead_end() {
+        return Ok((Outcome::Unsolvable, graph.space.finish()));
+    }
     // Phase 1: the least depth.
     loop {
         if let Some(reason) = graph.space.exceeded() {

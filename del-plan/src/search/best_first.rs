@@ -35,6 +35,9 @@ pub(super) fn search(
     if space.is_goal(0)? {
         return Ok((Outcome::Solved(sequence(task, &[], 0)), space.finish()));
     }
+    if space.dead_end() {
+        return Ok((Outcome::Unsolvable, space.finish()));
+    }
     let conjuncts: Vec<Formula> = match &task.goal {
         Formula::And(parts) => parts.clone(),
         other => vec![other.clone()],

@@ -20,6 +20,9 @@ pub(super) fn search(
     if space.is_goal(0)? {
         return Ok((Outcome::Solved(sequence(task, &[], 0)), space.finish()));
     }
+    if space.dead_end() {
+        return Ok((Outcome::Unsolvable, space.finish()));
+    }
     // parent[t] = (state it was first reached from, action that reached it).
     let mut parent: Vec<(usize, usize)> = vec![(usize::MAX, usize::MAX)];
     let mut queue = VecDeque::from([0usize]);

@@ -18,9 +18,11 @@
 mod aostar;
 mod best_first;
 mod bfs;
+mod dead_end;
 mod invariants;
 pub mod space;
 
+pub use dead_end::{strict_dead_end, DeadEnd};
 pub use space::{goal_holds, step, unfounded_goal, Applied, StateSpace, StepResult, Unfounded};
 
 use crate::ground_task::GroundTask;

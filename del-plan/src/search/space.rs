@@ -627,6 +627,14 @@ impl<'t> StateSpace<'t> {
         }))
     }
 
+    /// Whether the task is proved unsolvable before any search: in strict semantics, the goal
+    /// needs the knowledge of an agent that considers no world possible at the designated
+    /// worlds, which no action can change ([`strict_dead_end`](super::strict_dead_end)).
+    #[must_use]
+    pub fn dead_end(&self) -> bool {
+        self.config.semantics() == Semantics::Strict && super::strict_dead_end(self.task).is_some()
+    }
+
     /// The limit that has been passed, if any.
     #[must_use]
     pub fn exceeded(&self) -> Option<StopReason> {

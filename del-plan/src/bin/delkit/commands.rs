@@ -6,7 +6,9 @@ use del_core::{AtomFamily, Group, KnowledgeTable, TraceStep, Viewpoint};
 use del_plan::ground_json::{self, JsonTask};
 use del_plan::ground_task::GroundTask;
 use del_plan::policy::Policy;
-use del_plan::search::{Outcome, Planner, PlannerConfig, Semantics, Stats, Strategy};
+use del_plan::search::{
+    strict_dead_end, Outcome, Planner, PlannerConfig, Semantics, Stats, Strategy,
+};
 use del_plan::validate::{validate_policy, validate_sequence, Step, ValidateError, Validation};
 use serde_json::{json, Value};
 use std::path::Path;
@@ -253,7 +255,14 @@ fn plan(
                         .join("\n");
                     (true, policy.to_json(), text, stats, shape, Some(policy))
                 }
-                other => (false, Value::Null, describe(&other), stats, (0, 0, 0), None),
+                other => (
+                    false,
+                    Value::Null,
+                    describe(&other, task, config),
+                    stats,
+                    (0, 0, 0),
+                    None,
+                ),
             }
         }
         _ => {
@@ -269,7 +278,14 @@ fn plan(
                     let text = seq.names.join(" ");
                     (true, json!(seq.names), text, stats, (n, n, 1), None)
                 }
-                other => (false, Value::Null, describe(&other), stats, (0, 0, 0), None),
+                other => (
+                    false,
+                    Value::Null,
+                    describe(&other, task, config),
+                    stats,
+                    (0, 0, 0),
+                    None,
+                ),
             }
         }
     };
@@ -305,10 +321,20 @@ fn plan(
     })
 }
 
-fn describe<P>(outcome: &Outcome<P>) -> String {
+fn describe<P>(outcome: &Outcome<P>, task: &GroundTask, config: PlannerConfig) -> String {
     match outcome {
         Outcome::Solved(_) => "solved".to_owned(),
-        Outcome::Unsolvable => "unsolvable: no plan exists".to_owned(),
+        Outcome::Unsolvable => match strict_dead_end(task) {
+            Some(dead_end) if config.semantics() == Semantics::Strict => {
+                let agent = task.vocab.agent_name(dead_end.agent);
+                format!(
+                    "unsolvable: the goal needs {agent}'s knowledge at the designated worlds, \
+                     where {agent} considers no world possible, and no action can change that \
+                     (--lenient accepts vacuous knowledge)"
+                )
+            }
+            _ => "unsolvable: no plan exists".to_owned(),
+        },
         Outcome::Stopped(reason) => format!("stopped: {reason}"),
     }
 }
