@@ -120,3 +120,28 @@ fn unpacking_over_another_vocabulary_is_a_typed_error() {
     assert_eq!(*error.kind(), ModelErrorKind::VocabularyMismatch);
     assert!(error.to_string().contains("3 agents"), "{error}");
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+
+    #[test]
+    fn words_read_back_as_the_state_and_garbage_is_refused(
+        m in arb_model(20),
+        garbage in prop::collection::vec(any::<u64>(), 0..40),
+        flip in 0usize..64,
+    ) {
+        let packed = PackedState::of_model(&m).unwrap();
+        let words = packed.as_packed_ref().words();
+        prop_assert_eq!(del_core::PackedRef::from_words(words), Some(packed.as_packed_ref()));
+        // Random words and a state with one bit flipped are refused or read as a state that
+        // unpacks without a panic.
+        let mut flipped = words.to_vec();
+        let k = flip % flipped.len();
+        flipped[k] ^= 1 << (flip % 64);
+        for candidate in [&garbage[..], &flipped[..]] {
+            if let Some(state) = del_core::PackedRef::from_words(candidate) {
+                let _ = state.to_model(m.vocab());
+            }
+        }
+    }
+}

@@ -1,4 +1,5 @@
-//! Plans every corpus problem with a strategy, printing length, time and states.
+//! Plans one corpus problem by breadth-first search, printing length, time and states:
+//! `plan_corpus DOMAIN PROBLEM [lenient|strict] [THREADS]`.
 use del_plan::epddl::ground::ground;
 use del_plan::epddl::{load_task, SourceMap};
 use del_plan::ground_task::GroundTask;
@@ -22,12 +23,13 @@ fn main() {
     let task: GroundTask = ground(&loaded)
         .unwrap_or_else(|e| panic!("{}", e.display(&sources)))
         .into();
-    let planner = Planner::new(
-        &task,
-        PlannerConfig::new()
-            .with_semantics(semantics)
-            .with_time_limit(Duration::from_secs(60)),
-    );
+    let mut config = PlannerConfig::new()
+        .with_semantics(semantics)
+        .with_time_limit(Duration::from_secs(60));
+    if let Some(threads) = args.get(4).and_then(|t| t.parse().ok()) {
+        config = config.with_threads(threads);
+    }
+    let planner = Planner::new(&task, config);
     let (outcome, stats) = planner.bfs().unwrap();
     match outcome {
         del_plan::search::Outcome::Solved(s) => println!(

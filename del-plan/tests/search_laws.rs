@@ -304,7 +304,14 @@ proptest! {
     fn bfs_is_optimal_valid_and_deterministic(task in arb_task(), lenient in any::<bool>()) {
         let semantics = if lenient { Semantics::Lenient } else { Semantics::Strict };
         let config = PlannerConfig::new().with_semantics(semantics).with_node_limit(20_000);
-        let (outcome, _) = Planner::new(&task, config).bfs().unwrap();
+        let (outcome, stats) = Planner::new(&task, config.with_threads(1)).bfs().unwrap();
+        // Expanding on several threads meets the same states in the same order.
+        let (parallel, parallel_stats) = Planner::new(&task, config.with_threads(3)).bfs().unwrap();
+        prop_assert_eq!(&parallel, &outcome);
+        prop_assert_eq!(
+            (parallel_stats.expansions, parallel_stats.generations, parallel_stats.states),
+            (stats.expansions, stats.generations, stats.states)
+        );
         let expected = oracle_length(&task, &task.initial, MAX_DEPTH, semantics);
         match outcome {
             Outcome::Solved(plan) => {

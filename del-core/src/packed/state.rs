@@ -2,7 +2,9 @@
 //! from them without building a model.
 
 use super::update::{packed_update, Source};
-use super::{bits, header, PackedAction, PackedCache, PackedUpdate, HEADER, PACKED_MAX_WORLDS};
+use super::{
+    bits, header, low_bits, PackedAction, PackedCache, PackedUpdate, HEADER, PACKED_MAX_WORLDS,
+};
 use crate::bisim::CanonicalState;
 use crate::error::{CheckError, EventError, EventErrorKind, ModelError, ModelErrorKind};
 use crate::formula::Formula;
@@ -26,6 +28,25 @@ pub struct PackedRef<'a> {
 }
 
 impl<'a> PackedRef<'a> {
+    /// The packed state whose words are `words` (as [`words`](Self::words) gave them), or
+    /// `None` if they are not the words of a packed state: a header whose sizes do not match
+    /// the length, no designated world, or a world or successor out of range.
+    #[must_use]
+    pub fn from_words(words: &'a [u64]) -> Option<Self> {
+        let state = PackedRef { words };
+        let header = *words.first()?;
+        let n = (header & 0xff) as usize;
+        if header != super::header(n.min(PACKED_MAX_WORLDS), state.stride(), state.num_agents())
+            || words.len() != HEADER + n * (state.stride() + state.num_agents())
+        {
+            return None;
+        }
+        let in_range = |word: u64| word & !super::low_bits(n) == 0;
+        let designated = words[1];
+        (designated != 0 && in_range(designated) && state.successors().iter().all(|&w| in_range(w)))
+            .then_some(state)
+    }
+
     /// The number of worlds.
     #[must_use]
     pub fn num_worlds(self) -> usize {
@@ -89,7 +110,14 @@ impl<'a> PackedRef<'a> {
 
     fn check_vocab(self, vocab: &Vocabulary) -> Result<(), ModelError> {
         let stride = vocab.num_atoms().div_ceil(64).max(1);
-        if stride == self.stride() && vocab.num_agents() == self.num_agents() {
+        // Bits past the vocabulary's last atom would be atoms it does not have.
+        let last_word = low_bits(vocab.num_atoms() - (stride - 1) * 64);
+        let atoms_fit = || {
+            self.valuations()
+                .chunks_exact(stride)
+                .all(|world| world[stride - 1] & !last_word == 0)
+        };
+        if stride == self.stride() && vocab.num_agents() == self.num_agents() && atoms_fit() {
             Ok(())
         } else {
             Err(ModelError::new(
@@ -108,7 +136,7 @@ impl<'a> PackedRef<'a> {
     /// # Errors
     ///
     /// [`ModelErrorKind::VocabularyMismatch`] if `vocab` has another number of agents or of
-    /// valuation words than the state was packed with.
+    /// valuation words than the state was packed with, or fewer atoms than it has true.
     pub fn to_model(self, vocab: &Arc<Vocabulary>) -> Result<KripkeModel, ModelError> {
         self.check_vocab(vocab)?;
         let n = self.num_worlds();

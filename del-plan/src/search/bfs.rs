@@ -1,12 +1,23 @@
 //! Breadth-first search for a shortest action sequence.
 
-use super::space::StateSpace;
+use super::space::{Applied, Expansion, StateSpace};
 use super::{Outcome, PlannerConfig, SearchError, Sequence, Stats};
 use crate::ground_task::GroundTask;
+use del_core::PackedCache;
 use std::collections::VecDeque;
+
+/// How many queued states each thread expands before their results are interned: enough to
+/// make a thread worth starting, few enough that the results are still in cache when they are
+/// interned.
+const STATES_PER_THREAD: usize = 64;
 
 /// Breadth-first search over canonical states, testing the goal when a state is first
 /// generated (with unit costs the first goal generated is at least depth).
+///
+/// States are taken from the queue a chunk at a time; their successors are computed on
+/// [`PlannerConfig::threads`] threads (computing reads the state table only), then interned
+/// and goal-tested in queue order on this one. That is the order of a one-state-at-a-time
+/// search, so the plan and the statistics do not depend on the number of threads.
 ///
 /// # Complexity
 ///
@@ -26,25 +37,118 @@ pub(super) fn search(
     // parent[t] = (state it was first reached from, action that reached it).
     let mut parent: Vec<(usize, usize)> = vec![(usize::MAX, usize::MAX)];
     let mut queue = VecDeque::from([0usize]);
-    while let Some(state) = queue.pop_front() {
-        if let Some(reason) = space.exceeded() {
-            return Ok((Outcome::Stopped(reason), space.finish()));
-        }
-        let found = expand_new(&mut space, state, &mut parent, |space, next| {
-            if space.is_goal(next)? {
-                return Ok(true);
+    // A pool that cannot be built (the system refused a thread) leaves one worker.
+    let pool = (config.threads() > 1)
+        .then(|| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(config.threads())
+                .build()
+                .ok()
+        })
+        .flatten();
+    let num_workers = pool
+        .as_ref()
+        .map_or(1, rayon::ThreadPool::current_num_threads);
+    let mut workers: Vec<PackedCache> = (0..num_workers).map(|_| PackedCache::new()).collect();
+    let mut expansions: Vec<Expansion> = Vec::new();
+    // One state at a time on one thread: its results never leave the cache.
+    let chunk_size = if workers.len() == 1 {
+        1
+    } else {
+        STATES_PER_THREAD * workers.len()
+    };
+    while !queue.is_empty() {
+        let chunk: Vec<usize> = queue.drain(..queue.len().min(chunk_size)).collect();
+        compute_chunk(&space, &chunk, pool.as_ref(), &mut workers, &mut expansions)?;
+        for (&state, expansion) in chunk.iter().zip(&expansions) {
+            if let Some(reason) = space.exceeded() {
+                return Ok((Outcome::Stopped(reason), space.finish()));
             }
-            queue.push_back(next);
-            Ok(false)
-        })?;
-        if let Some(goal) = found {
-            return Ok((
-                Outcome::Solved(sequence(task, &parent, goal)),
-                space.finish(),
-            ));
+            space.stats.expansions += 1;
+            let mut found = None;
+            space.intern_expansion(expansion, |space, applied| {
+                record_new(
+                    space,
+                    state,
+                    &applied,
+                    &mut parent,
+                    &mut found,
+                    |space, next| {
+                        if space.is_goal(next)? {
+                            return Ok(true);
+                        }
+                        queue.push_back(next);
+                        Ok(false)
+                    },
+                )
+            })?;
+            if let Some(goal) = found {
+                return Ok((
+                    Outcome::Solved(sequence(task, &parent, goal)),
+                    space.finish(),
+                ));
+            }
         }
     }
     Ok((Outcome::Unsolvable, space.finish()))
+}
+
+/// Computes the successors of each state of `chunk` into `out` (one expansion per state),
+/// sharing the chunk out among the workers in contiguous parts, one task of `pool` each.
+fn compute_chunk(
+    space: &StateSpace<'_>,
+    chunk: &[usize],
+    pool: Option<&rayon::ThreadPool>,
+    workers: &mut [PackedCache],
+    out: &mut Vec<Expansion>,
+) -> Result<(), SearchError> {
+    out.resize_with(chunk.len(), Expansion::default);
+    let all = space.num_actions();
+    let work = |states: &[usize], outs: &mut [Expansion], cache: &mut PackedCache| {
+        states.iter().zip(outs).try_for_each(|(&state, expansion)| {
+            space.compute(state, false, 0..all, cache, expansion)
+        })
+    };
+    let Some(pool) = pool.filter(|_| workers.len() > 1 && chunk.len() > 1) else {
+        return work(chunk, &mut out[..chunk.len()], &mut workers[0]);
+    };
+    let part = chunk.len().div_ceil(workers.len());
+    let mut results: Vec<Result<(), SearchError>> = Vec::new();
+    results.resize_with(workers.len(), || Ok(()));
+    pool.scope(|scope| {
+        for (((states, outs), cache), result) in chunk
+            .chunks(part)
+            .zip(out[..chunk.len()].chunks_mut(part))
+            .zip(workers.iter_mut())
+            .zip(results.iter_mut())
+        {
+            scope.spawn(move |_| *result = work(states, outs, cache));
+        }
+    });
+    results.into_iter().collect()
+}
+
+/// Records the parent link of the whole result of `applied` if it is a state met for the
+/// first time, and hands it to `visit`; returns whether `visit` stopped there (and sets
+/// `found`).
+fn record_new(
+    space: &mut StateSpace<'_>,
+    state: usize,
+    applied: &Applied,
+    parent: &mut Vec<(usize, usize)>,
+    found: &mut Option<usize>,
+    visit: impl FnOnce(&mut StateSpace<'_>, usize) -> Result<bool, SearchError>,
+) -> Result<bool, SearchError> {
+    let next = applied.whole;
+    if next < parent.len() {
+        return Ok(false);
+    }
+    parent.push((state, applied.action));
+    if visit(space, next)? {
+        *found = Some(next);
+        return Ok(true);
+    }
+    Ok(false)
 }
 
 /// Expands `state` for a sequential planner: applies every action in order (the state is
@@ -60,16 +164,7 @@ pub(super) fn expand_new(
     space.stats.expansions += 1;
     let mut found = None;
     space.expand(state, false, |space, applied| {
-        let next = applied.whole;
-        if next < parent.len() {
-            return Ok(false);
-        }
-        parent.push((state, applied.action));
-        if visit(space, next)? {
-            found = Some(next);
-            return Ok(true);
-        }
-        Ok(false)
+        record_new(space, state, &applied, parent, &mut found, &mut visit)
     })?;
     Ok(found)
 }

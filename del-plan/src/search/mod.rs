@@ -101,7 +101,7 @@ impl fmt::Display for StopReason {
 }
 
 /// What a planner found.
-#[derive(Clone, Debug)]
+#[derive(Clone, PartialEq, Eq, Debug)]
 pub enum Outcome<P> {
     /// A plan.
     Solved(P),
@@ -149,6 +149,8 @@ pub struct PlannerConfig {
     semantics: Semantics,
     node_limit: Option<usize>,
     time_limit: Option<Duration>,
+    /// `None` for the machine's available parallelism.
+    threads: Option<usize>,
 }
 
 impl PlannerConfig {
@@ -179,10 +181,27 @@ impl PlannerConfig {
         self
     }
 
+    /// Sets how many threads breadth-first search computes successors on (at least one).
+    /// The result, the statistics and the order in which states are met do not depend on it.
+    #[must_use]
+    pub fn with_threads(mut self, threads: usize) -> Self {
+        self.threads = Some(threads.max(1));
+        self
+    }
+
     /// The semantics.
     #[must_use]
     pub fn semantics(&self) -> Semantics {
         self.semantics
+    }
+
+    /// How many threads breadth-first search uses: as set, or the machine's available
+    /// parallelism.
+    #[must_use]
+    pub fn threads(&self) -> usize {
+        self.threads.unwrap_or_else(|| {
+            std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+        })
     }
 }
 

@@ -246,6 +246,48 @@ enum Stored {
     General(Box<CanonicalState>),
 }
 
+/// One state's successors, computed and not yet interned: packed results as spans of one
+/// word buffer, the rare larger ones as canonical models.
+#[derive(Debug, Default)]
+pub(super) struct Expansion {
+    words: Vec<u64>,
+    /// Each result: a span of `words`, or an index into `general`.
+    results: Vec<Result<(usize, usize), usize>>,
+    general: Vec<CanonicalState>,
+    /// (action, its whole result, the span of its outcomes in `outcomes`).
+    applied: Vec<(usize, usize, std::ops::Range<usize>)>,
+    outcomes: Vec<(EventId, usize)>,
+}
+
+impl Expansion {
+    fn clear(&mut self) {
+        self.words.clear();
+        self.results.clear();
+        self.general.clear();
+        self.applied.clear();
+        self.outcomes.clear();
+    }
+
+    fn push_packed(&mut self, packed: PackedRef<'_>) -> usize {
+        let start = self.words.len();
+        self.words.extend_from_slice(packed.words());
+        self.results.push(Ok((start, self.words.len())));
+        self.results.len() - 1
+    }
+
+    fn push_model(&mut self, model: &KripkeModel) -> usize {
+        let canonical = model.canonical();
+        match PackedState::from_canonical(&canonical) {
+            Some(packed) => self.push_packed(packed.as_packed_ref()),
+            None => {
+                self.general.push(canonical);
+                self.results.push(Err(self.general.len() - 1));
+                self.results.len() - 1
+            }
+        }
+    }
+}
+
 /// The distinct states met, in order, with duplicate detection by canonical hash.
 #[derive(Debug, Default)]
 struct StateTable {
@@ -301,12 +343,29 @@ impl StateTable {
         }
     }
 
+    /// The id of result `k` of an expansion, adding it if new.
+    fn intern_result(&mut self, expansion: &Expansion, k: usize) -> usize {
+        match expansion.results[k] {
+            Ok((start, end)) => {
+                let packed = PackedRef::from_words(&expansion.words[start..end])
+                    .expect("the words of a packed update");
+                self.intern_packed(packed).0
+            }
+            Err(g) => self.intern_canonical(expansion.general[g].clone()).0,
+        }
+    }
+
     /// The id of `model`'s canonical state, adding it if new; `(id, is_new)`.
     fn intern_model(&mut self, model: &KripkeModel) -> (usize, bool) {
         let canonical = model.canonical();
         if let Some(packed) = PackedState::from_canonical(&canonical) {
             return self.intern_packed(packed.as_packed_ref());
         }
+        self.intern_canonical(canonical)
+    }
+
+    /// The id of a canonical state too large to pack, adding it if new; `(id, is_new)`.
+    fn intern_canonical(&mut self, canonical: CanonicalState) -> (usize, bool) {
         let hash = canonical.hash_value();
         let same = |s: &Stored| matches!(s, Stored::General(g) if **g == canonical);
         match self.find(hash, same) {
@@ -372,6 +431,8 @@ pub struct StateSpace<'t> {
     actions: Arc<[PackedAction]>,
     /// Scratch space of packed updates and packed goal tests.
     cache: PackedCache,
+    /// The expansion being interned, kept for its buffers.
+    expansion: Expansion,
     /// The statistics so far.
     pub stats: Stats,
 }
@@ -390,6 +451,7 @@ impl<'t> StateSpace<'t> {
                 .map(PackedAction::new)
                 .collect(),
             cache: PackedCache::new(),
+            expansion: Expansion::default(),
             stats: Stats::default(),
         };
         space.intern(&task.initial);
@@ -414,6 +476,12 @@ impl<'t> StateSpace<'t> {
             ),
             Stored::General(canonical) => Cow::Borrowed(canonical.model()),
         }
+    }
+
+    /// The number of actions of the task.
+    #[must_use]
+    pub fn num_actions(&self) -> usize {
+        self.actions.len()
     }
 
     /// The number of distinct states met.
@@ -521,23 +589,41 @@ impl<'t> StateSpace<'t> {
         id: usize,
         split: bool,
         actions: std::ops::Range<usize>,
-        mut visit: impl FnMut(&mut Self, Applied) -> Result<bool, SearchError>,
+        visit: impl FnMut(&mut Self, Applied) -> Result<bool, SearchError>,
     ) -> Result<bool, SearchError> {
-        // The state is copied out of the table, which grows while it is expanded.
-        let vocab = Arc::clone(&self.task.vocab);
-        let compiled = Arc::clone(&self.actions);
-        let copied = match &self.table.states[id] {
-            Stored::Packed(packed) => Stored::Packed(packed.clone()),
-            Stored::General(canonical) => Stored::General(canonical.clone()),
+        let mut cache = std::mem::take(&mut self.cache);
+        let mut expansion = std::mem::take(&mut self.expansion);
+        let computed = self.compute(id, split, actions, &mut cache, &mut expansion);
+        self.cache = cache;
+        let stopped = match computed {
+            Ok(()) => self.intern_expansion(&expansion, visit),
+            Err(e) => Err(e),
         };
-        let at = match &copied {
+        self.expansion = expansion;
+        stopped
+    }
+
+    /// Computes the results of `actions` at state `id` into `out`, without interning them:
+    /// this reads the table only, so several threads can expand states at once (each with
+    /// its own cache), and [`intern_expansion`](Self::intern_expansion) then interns the
+    /// results in order.
+    pub(super) fn compute(
+        &self,
+        id: usize,
+        split: bool,
+        actions: std::ops::Range<usize>,
+        cache: &mut PackedCache,
+        out: &mut Expansion,
+    ) -> Result<(), SearchError> {
+        out.clear();
+        let at = match &self.table.states[id] {
             Stored::Packed(packed) => At::Packed {
                 prepared: packed
                     .as_packed_ref()
-                    .prepare(&vocab)
+                    .prepare(&self.task.vocab)
                     .expect("states are packed over the task's vocabulary"),
                 state: packed,
-                vocab: &vocab,
+                vocab: &self.task.vocab,
                 model: OnceCell::new(),
             },
             Stored::General(canonical) => At::Model(canonical.model().prepare()),
@@ -546,53 +632,48 @@ impl<'t> StateSpace<'t> {
         // strict reading of a precondition is its plain reading.
         let check_strictly = self.config.semantics() == Semantics::Strict && !at.all_reflexive();
         for action in actions {
-            if let Some(applied) =
-                self.apply_at(&at, check_strictly, action, &compiled[action], split)?
-            {
-                if visit(self, applied)? {
-                    return Ok(true);
-                }
-            }
+            self.compute_one(&at, check_strictly, action, split, cache, out)?;
         }
-        Ok(false)
+        Ok(())
     }
 
-    /// Applies one action at a prepared state: the packed update when the state and the
-    /// product are small enough, the general one (interned through its canonical form)
-    /// otherwise.
-    fn apply_at(
-        &mut self,
+    /// Applies one action at a prepared state and records the result in `out`: the packed
+    /// update when the state and the product are small enough, the general one (in
+    /// canonical form) otherwise; nothing when the action is not applicable.
+    fn compute_one(
+        &self,
         at: &At<'_>,
         check_strictly: bool,
         action: usize,
-        compiled: &PackedAction,
         split: bool,
-    ) -> Result<Option<Applied>, SearchError> {
+        cache: &mut PackedCache,
+        out: &mut Expansion,
+    ) -> Result<(), SearchError> {
+        let compiled = &self.actions[action];
         // Strict applicability implies plain applicability, so a state where the action is
         // refused strictly costs no product at all.
         if check_strictly && !strictly_failing(at.model(), compiled.action())?.is_empty() {
-            return Ok(None);
+            return Ok(());
         }
         let config = self.task.update;
         let done = match at {
             At::Packed { prepared, .. } => {
-                prepared.packed_update(compiled, config, split, &mut self.cache)?
+                prepared.packed_update(compiled, config, split, cache)?
             }
-            At::Model(prepared) => {
-                prepared.packed_update(compiled, config, split, &mut self.cache)?
-            }
+            At::Model(prepared) => prepared.packed_update(compiled, config, split, cache)?,
         };
-        let (whole, outcomes) = match done {
-            PackedUpdate::NotApplicable => return Ok(None),
+        match done {
+            PackedUpdate::NotApplicable => {}
             PackedUpdate::Packed => {
-                let (whole, _) = self.table.intern_packed(self.cache.whole());
-                let mut outcomes = Vec::new();
+                let whole = out.push_packed(cache.whole());
+                let first = out.outcomes.len();
                 if split {
-                    for (event, packed) in self.cache.outcomes() {
-                        outcomes.push((event, self.table.intern_packed(packed).0));
+                    for (event, packed) in cache.outcomes() {
+                        let result = out.push_packed(packed);
+                        out.outcomes.push((event, result));
                     }
                 }
-                (whole, outcomes)
+                out.applied.push((action, whole, first..out.outcomes.len()));
             }
             PackedUpdate::TooLarge => {
                 let Some(update) = at
@@ -600,31 +681,56 @@ impl<'t> StateSpace<'t> {
                     .prepare()
                     .update_with(compiled.action(), config)?
                 else {
-                    return Ok(None);
+                    return Ok(());
                 };
-                let (whole, _) = self.table.intern_model(&update.model);
-                let mut outcomes = Vec::new();
+                let whole = out.push_model(&update.model);
+                let first = out.outcomes.len();
                 if split {
                     let split_up = update.outcomes();
                     if let [only] = &split_up[..] {
-                        outcomes.push((only.event, whole));
+                        out.outcomes.push((only.event, whole));
                     } else {
                         for outcome in &split_up {
-                            outcomes
-                                .push((outcome.event, self.table.intern_model(&outcome.model).0));
+                            let result = out.push_model(&outcome.model);
+                            out.outcomes.push((outcome.event, result));
                         }
                     }
                 }
-                (whole, outcomes)
+                out.applied.push((action, whole, first..out.outcomes.len()));
             }
-        };
-        self.stats.states = self.len();
-        self.stats.generations += if split { outcomes.len() } else { 1 };
-        Ok(Some(Applied {
-            action,
-            whole,
-            outcomes,
-        }))
+        }
+        Ok(())
+    }
+
+    /// Interns the results of an expansion in order, counting generations, and hands each
+    /// applied action to `visit`, which says whether to stop; returns whether it stopped.
+    pub(super) fn intern_expansion(
+        &mut self,
+        expansion: &Expansion,
+        mut visit: impl FnMut(&mut Self, Applied) -> Result<bool, SearchError>,
+    ) -> Result<bool, SearchError> {
+        for (action, whole, outcomes) in &expansion.applied {
+            let whole_id = self.table.intern_result(expansion, *whole);
+            let outcomes: Vec<(EventId, usize)> = expansion.outcomes[outcomes.clone()]
+                .iter()
+                .map(|&(event, result)| (event, self.table.intern_result(expansion, result)))
+                .collect();
+            self.stats.states = self.len();
+            self.stats.generations += if outcomes.is_empty() {
+                1
+            } else {
+                outcomes.len()
+            };
+            let applied = Applied {
+                action: *action,
+                whole: whole_id,
+                outcomes,
+            };
+            if visit(self, applied)? {
+                return Ok(true);
+            }
+        }
+        Ok(false)
     }
 
     /// Whether the task is proved unsolvable before any search: in strict semantics, the goal

@@ -78,6 +78,7 @@ pub fn run(command: Command) -> Result<ExitCode, String> {
             dot,
             node_limit,
             time_limit,
+            threads,
         } => {
             let task = load_source(&source)?;
             let strategy = Strategy::from_name(&strategy).ok_or("unknown strategy")?;
@@ -89,6 +90,9 @@ pub fn run(command: Command) -> Result<ExitCode, String> {
                 let limit = Duration::try_from_secs_f64(seconds)
                     .map_err(|e| format!("--time-limit: {e}"))?;
                 config = config.with_time_limit(limit);
+            }
+            if let Some(threads) = threads {
+                config = config.with_threads(threads as usize);
             }
             plan(&task, strategy, config, json, dot.as_deref())
         }

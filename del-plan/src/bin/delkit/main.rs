@@ -4,7 +4,7 @@
 //! delkit parse    -d DOMAIN -p PROBLEM [-l LIB...]
 //! delkit ground   -d DOMAIN -p PROBLEM [-l LIB...] [--json]
 //! delkit export   -d DOMAIN -p PROBLEM [-l LIB...] [-o DIR]
-//! delkit plan     (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) [--strategy aostar|bfs|astar|greedy] [--lenient] [--json] [--dot FILE]
+//! delkit plan     (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) [--strategy aostar|bfs|astar|greedy] [--lenient] [--json] [--dot FILE] [--node-limit N] [--time-limit S] [--threads N]
 //! delkit validate (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) (-a ACTION[:EVENT]... | --policy FILE) [--lenient] [--json]
 //! delkit trace    -d DOMAIN -p PROBLEM [-l LIB...] -a ACTION[:EVENT]... --family PRED [--group a,b]... [--json]
 //! ```
@@ -126,6 +126,10 @@ enum Command {
         /// Stop after this many seconds.
         #[arg(long)]
         time_limit: Option<f64>,
+        /// Threads for breadth-first search (default: every core); the plan does not depend
+        /// on it.
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        threads: Option<u32>,
     },
     /// Validate a sequence of actions or a policy.
     Validate {
