@@ -37,29 +37,12 @@ pub(super) fn search(
     // parent[t] = (state it was first reached from, action that reached it).
     let mut parent: Vec<(usize, usize)> = vec![(usize::MAX, usize::MAX)];
     let mut queue = VecDeque::from([0usize]);
-    // A pool that cannot be built (the system refused a thread) leaves one worker.
-    let pool = (config.threads() > 1)
-        .then(|| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(config.threads())
-                .build()
-                .ok()
-        })
-        .flatten();
-    let num_workers = pool
-        .as_ref()
-        .map_or(1, rayon::ThreadPool::current_num_threads);
-    let mut workers: Vec<PackedCache> = (0..num_workers).map(|_| PackedCache::new()).collect();
+    let mut workers = Workers::new(config.threads());
     let mut expansions: Vec<Expansion> = Vec::new();
-    // One state at a time on one thread: its results never leave the cache.
-    let chunk_size = if workers.len() == 1 {
-        1
-    } else {
-        STATES_PER_THREAD * workers.len()
-    };
     while !queue.is_empty() {
-        let chunk: Vec<usize> = queue.drain(..queue.len().min(chunk_size)).collect();
-        compute_chunk(&space, &chunk, pool.as_ref(), &mut workers, &mut expansions)?;
+        let take = workers.chunk_size(queue.len());
+        let chunk: Vec<usize> = queue.drain(..queue.len().min(take)).collect();
+        workers.compute(&space, &chunk, &mut expansions)?;
         for (&state, expansion) in chunk.iter().zip(&expansions) {
             if let Some(reason) = space.exceeded() {
                 return Ok((Outcome::Stopped(reason), space.finish()));
@@ -93,39 +76,83 @@ pub(super) fn search(
     Ok((Outcome::Unsolvable, space.finish()))
 }
 
-/// Computes the successors of each state of `chunk` into `out` (one expansion per state),
-/// sharing the chunk out among the workers in contiguous parts, one task of `pool` each.
-fn compute_chunk(
-    space: &StateSpace<'_>,
-    chunk: &[usize],
-    pool: Option<&rayon::ThreadPool>,
-    workers: &mut [PackedCache],
-    out: &mut Vec<Expansion>,
-) -> Result<(), SearchError> {
-    out.resize_with(chunk.len(), Expansion::default);
-    let all = space.num_actions();
-    let work = |states: &[usize], outs: &mut [Expansion], cache: &mut PackedCache| {
-        states.iter().zip(outs).try_for_each(|(&state, expansion)| {
-            space.compute(state, false, 0..all, cache, expansion)
-        })
-    };
-    let Some(pool) = pool.filter(|_| workers.len() > 1 && chunk.len() > 1) else {
-        return work(chunk, &mut out[..chunk.len()], &mut workers[0]);
-    };
-    let part = chunk.len().div_ceil(workers.len());
-    let mut results: Vec<Result<(), SearchError>> = Vec::new();
-    results.resize_with(workers.len(), || Ok(()));
-    pool.scope(|scope| {
-        for (((states, outs), cache), result) in chunk
-            .chunks(part)
-            .zip(out[..chunk.len()].chunks_mut(part))
-            .zip(workers.iter_mut())
-            .zip(results.iter_mut())
-        {
-            scope.spawn(move |_| *result = work(states, outs, cache));
+/// The threads a breadth-first search computes successors on: the search's own until the
+/// queue holds enough states to share out (most searches end sooner, and a pool costs a
+/// thread start per worker), then a pool of the configured size.
+struct Workers {
+    threads: usize,
+    pool: Option<rayon::ThreadPool>,
+    /// Whether the pool was asked for (a pool the system refuses is not asked for again).
+    asked: bool,
+    /// One scratch cache per worker.
+    caches: Vec<PackedCache>,
+}
+
+impl Workers {
+    fn new(threads: usize) -> Self {
+        Self {
+            threads,
+            pool: None,
+            asked: false,
+            caches: vec![PackedCache::new()],
         }
-    });
-    results.into_iter().collect()
+    }
+
+    /// How many states to take from a queue of `queued`: one at a time on one thread (its
+    /// results never leave the cache), a share per worker on several.
+    fn chunk_size(&mut self, queued: usize) -> usize {
+        if !self.asked && self.threads > 1 && queued >= 2 * STATES_PER_THREAD * self.threads {
+            self.asked = true;
+            self.pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(self.threads)
+                .build()
+                .ok();
+            if let Some(pool) = &self.pool {
+                self.caches
+                    .resize_with(pool.current_num_threads(), PackedCache::new);
+            }
+        }
+        if self.caches.len() > 1 {
+            STATES_PER_THREAD * self.caches.len()
+        } else {
+            1
+        }
+    }
+
+    /// Computes the successors of each state of `chunk` into `out` (one expansion per
+    /// state), sharing the chunk out among the workers in contiguous parts.
+    fn compute(
+        &mut self,
+        space: &StateSpace<'_>,
+        chunk: &[usize],
+        out: &mut Vec<Expansion>,
+    ) -> Result<(), SearchError> {
+        out.resize_with(chunk.len(), Expansion::default);
+        let all = space.num_actions();
+        let work = |states: &[usize], outs: &mut [Expansion], cache: &mut PackedCache| {
+            states.iter().zip(outs).try_for_each(|(&state, expansion)| {
+                space.compute(state, false, 0..all, cache, expansion)
+            })
+        };
+        let outs = &mut out[..chunk.len()];
+        let Some(pool) = self.pool.as_ref().filter(|_| chunk.len() > 1) else {
+            return work(chunk, outs, &mut self.caches[0]);
+        };
+        let part = chunk.len().div_ceil(self.caches.len());
+        let mut results: Vec<Result<(), SearchError>> = Vec::new();
+        results.resize_with(self.caches.len(), || Ok(()));
+        pool.scope(|scope| {
+            for (((states, outs), cache), result) in chunk
+                .chunks(part)
+                .zip(outs.chunks_mut(part))
+                .zip(self.caches.iter_mut())
+                .zip(results.iter_mut())
+            {
+                scope.spawn(move |_| *result = work(states, outs, cache));
+            }
+        });
+        results.into_iter().collect()
+    }
 }
 
 /// Records the parent link of the whole result of `applied` if it is a state met for the

@@ -1,4 +1,5 @@
-//! Helpers the command-line tests share: where the files are, and how to run `delkit`.
+//! Helpers the integration tests share: where the files are, how to ground a corpus problem,
+//! and how to run `delkit`.
 
 #![allow(dead_code)] // Each test file uses the helpers it needs.
 
@@ -25,4 +26,21 @@ pub fn delkit(args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("delkit runs")
+}
+
+/// The grounded task of a corpus domain and problem (paths under `domains/`), with the
+/// corpus's `intermediate` library as plank was run.
+pub fn ground_corpus(domain: &str, problem: &str) -> del_plan::ground_task::GroundTask {
+    use del_plan::epddl::{ground::ground, load_task, SourceMap};
+    let mut sources = SourceMap::new();
+    let d = sources.load(corpus(&format!("domains/{domain}"))).unwrap();
+    let p = sources.load(corpus(&format!("domains/{problem}"))).unwrap();
+    let l = sources
+        .load(corpus("libraries/intermediate.epddl"))
+        .unwrap();
+    let (loaded, diagnostics) = load_task(&mut sources, d, Some(p), &[l]);
+    let loaded = loaded.unwrap_or_else(|| panic!("{diagnostics:?}"));
+    ground(&loaded)
+        .unwrap_or_else(|e| panic!("{}", e.display(&sources)))
+        .into()
 }
