@@ -17,7 +17,9 @@ pub const MAX_FORMULA_DEPTH: usize = 1000;
 ///
 /// A [`CheckError`] naming the first unknown id, empty group or foreign event model.
 pub fn check_formula(vocab: &Vocabulary, formula: &Formula) -> Result<(), CheckError> {
-    let mut stack = vec![(formula, 1usize)];
+    // Planners check a goal at every state they meet: small formulas must not allocate.
+    let mut stack: smallvec::SmallVec<[(&Formula, usize); 32]> =
+        smallvec::smallvec![(formula, 1usize)];
     while let Some((f, depth)) = stack.pop() {
         if depth > MAX_FORMULA_DEPTH {
             return Err(CheckError::new(
