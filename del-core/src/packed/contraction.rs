@@ -73,12 +73,11 @@ impl Product<'_> {
         } = scratch;
         order.clear();
         order.extend(bits(keep).map(|p| p as u8));
-        class.clear();
-        class.resize(PACKED_MAX_WORLDS, 0);
-        next_class.clear();
-        next_class.resize(PACKED_MAX_WORLDS, 0);
-        signature.clear();
-        signature.resize(self.num_agents * PACKED_MAX_WORLDS, 0);
+        // Every entry read below is written first (for the worlds of `keep`), so the buffers
+        // only grow and are never cleared: zeroing them cost more than the refinement.
+        grow(class, PACKED_MAX_WORLDS);
+        grow(next_class, PACKED_MAX_WORLDS);
+        grow(signature, self.num_agents * PACKED_MAX_WORLDS);
 
         order.sort_unstable_by(|&a, &b| self.valuation(a as usize).cmp(self.valuation(b as usize)));
         let mut num_classes =
@@ -135,6 +134,13 @@ impl Product<'_> {
                 out.push(class_word(class, self.successors(a, p as usize)));
             }
         }
+    }
+}
+
+/// Makes `buffer` at least `len` long.
+fn grow<T: Default + Clone>(buffer: &mut Vec<T>, len: usize) {
+    if buffer.len() < len {
+        buffer.resize(len, T::default());
     }
 }
 

@@ -29,6 +29,10 @@ enum Node {
     /// `children[start..end]`.
     And(u32, u32),
     Or(u32, u32),
+    /// A conjunction or disjunction of two nodes, the most common by far (grounded conditions
+    /// pair atoms): read without a loop.
+    And2(NodeId, NodeId),
+    Or2(NodeId, NodeId),
     /// `opaque[i]`, evaluated as a whole.
     Opaque(u32),
 }
@@ -106,6 +110,8 @@ impl Program {
             Key::False => Node::False,
             Key::Atom(p) => Node::Atom(*p),
             Key::Not(x) => Node::Not(*x),
+            Key::And(list) if list.len() == 2 => Node::And2(list[0], list[1]),
+            Key::Or(list) if list.len() == 2 => Node::Or2(list[0], list[1]),
             Key::And(list) | Key::Or(list) => {
                 let start = self.children.len() as u32;
                 self.children.extend_from_slice(list);
@@ -206,6 +212,8 @@ impl Values {
                 Node::False => 0,
                 Node::Atom(p) => index.atom(p),
                 Node::Not(x) => !self.values[x as usize] & full,
+                Node::And2(a, b) => self.values[a as usize] & self.values[b as usize],
+                Node::Or2(a, b) => self.values[a as usize] | self.values[b as usize],
                 Node::And(start, end) => program.children[start as usize..end as usize]
                     .iter()
                     .fold(full, |acc, &c| acc & self.values[c as usize]),
