@@ -47,6 +47,16 @@ impl<'a> PackedRef<'a> {
             .then_some(state)
     }
 
+    /// How many words the packed state whose first word is `header` has (what to slice out
+    /// of a buffer of packed states laid end to end before [`from_words`](Self::from_words)).
+    #[must_use]
+    pub fn len_from_header(header: u64) -> usize {
+        let n = (header & 0xff) as usize;
+        let stride = (header >> 8 & 0xff_ffff) as usize;
+        let agents = (header >> 32) as usize;
+        HEADER + n * (stride + agents)
+    }
+
     /// The number of worlds.
     #[must_use]
     pub fn num_worlds(self) -> usize {

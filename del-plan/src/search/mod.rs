@@ -21,6 +21,7 @@ mod bfs;
 mod dead_end;
 mod invariants;
 pub mod space;
+mod table;
 
 pub use dead_end::{strict_dead_end, DeadEnd};
 pub use space::{goal_holds, step, unfounded_goal, Applied, StateSpace, StepResult, Unfounded};

@@ -2,6 +2,7 @@
 //! that decides applicability (strict or lenient), goal tests, and the search limits.
 
 use super::invariants::Invariants;
+use super::table::{StateTable, StoredRef};
 use super::{PlannerConfig, SearchError, Semantics, Stats, StopReason};
 use crate::ground_task::GroundTask;
 use del_core::{
@@ -9,7 +10,6 @@ use del_core::{
     PackedCache, PackedRef, PackedState, PackedUpdate, PreparedModel, PreparedPacked, UpdateConfig,
     Vocabulary, WorldId, WorldSet,
 };
-use rustc_hash::FxHashMap;
 use std::borrow::Cow;
 use std::cell::OnceCell;
 use std::sync::Arc;
@@ -233,19 +233,6 @@ pub struct Applied {
     pub outcomes: Vec<(EventId, usize)>,
 }
 
-/// The end of a chain of states with equal hashes.
-const NO_STATE: usize = usize::MAX;
-
-/// A stored state: packed when its canonical form has at most
-/// [`PACKED_MAX_WORLDS`](del_core::PACKED_MAX_WORLDS) worlds (nearly every state a planner
-/// meets), the general canonical form otherwise. Which one depends only on the state, so
-/// equal states are always stored alike and compare equal.
-#[derive(Debug)]
-enum Stored {
-    Packed(PackedState),
-    General(Box<CanonicalState>),
-}
-
 /// One state's successors, computed and not yet interned: packed results as spans of one
 /// word buffer, the rare larger ones as canonical models.
 #[derive(Debug, Default)]
@@ -288,93 +275,15 @@ impl Expansion {
     }
 }
 
-/// The distinct states met, in order, with duplicate detection by canonical hash.
-#[derive(Debug, Default)]
-struct StateTable {
-    states: Vec<Stored>,
-    /// The first state met with each hash; the others with that hash follow it through
-    /// `next_same_hash` (one map entry per hash, no list per hash).
-    first_of_hash: FxHashMap<u64, usize>,
-    /// For each state, the next state with the same hash, or `NO_STATE`.
-    next_same_hash: Vec<usize>,
-    /// Whether the goal holds at each state, once tested.
-    goal: Vec<Option<bool>>,
-}
-
-impl StateTable {
-    /// The state with `hash` for which `same` holds, or the last state with that hash.
-    fn find(&self, hash: u64, same: impl Fn(&Stored) -> bool) -> Result<usize, Option<usize>> {
-        let mut last_with_hash = None;
-        let mut at = self.first_of_hash.get(&hash).copied();
-        while let Some(id) = at {
-            if same(&self.states[id]) {
-                return Ok(id);
-            }
-            last_with_hash = Some(id);
-            at = Some(self.next_same_hash[id]).filter(|&next| next != NO_STATE);
+/// The id of result `k` of an expansion in `table`, adding it if new.
+fn intern_result(table: &mut StateTable, expansion: &Expansion, k: usize) -> usize {
+    match expansion.results[k] {
+        Ok((start, end)) => {
+            let packed = PackedRef::from_words(&expansion.words[start..end])
+                .expect("the words of a packed update");
+            table.intern_packed(packed).0
         }
-        Err(last_with_hash)
-    }
-
-    fn push(&mut self, hash: u64, last_with_hash: Option<usize>, state: Stored) -> usize {
-        let id = self.states.len();
-        match last_with_hash {
-            Some(last) => self.next_same_hash[last] = id,
-            None => {
-                self.first_of_hash.insert(hash, id);
-            }
-        }
-        self.next_same_hash.push(NO_STATE);
-        self.states.push(state);
-        self.goal.push(None);
-        id
-    }
-
-    /// The id of a packed state, adding it (its one allocation) if new; `(id, is_new)`.
-    fn intern_packed(&mut self, packed: PackedRef<'_>) -> (usize, bool) {
-        let hash = packed.hash_value();
-        let same = |s: &Stored| matches!(s, Stored::Packed(p) if p.as_packed_ref() == packed);
-        match self.find(hash, same) {
-            Ok(id) => (id, false),
-            Err(last) => (
-                self.push(hash, last, Stored::Packed(packed.to_state())),
-                true,
-            ),
-        }
-    }
-
-    /// The id of result `k` of an expansion, adding it if new.
-    fn intern_result(&mut self, expansion: &Expansion, k: usize) -> usize {
-        match expansion.results[k] {
-            Ok((start, end)) => {
-                let packed = PackedRef::from_words(&expansion.words[start..end])
-                    .expect("the words of a packed update");
-                self.intern_packed(packed).0
-            }
-            Err(g) => self.intern_canonical(expansion.general[g].clone()).0,
-        }
-    }
-
-    /// The id of `model`'s canonical state, adding it if new; `(id, is_new)`.
-    fn intern_model(&mut self, model: &KripkeModel) -> (usize, bool) {
-        let canonical = model.canonical();
-        if let Some(packed) = PackedState::from_canonical(&canonical) {
-            return self.intern_packed(packed.as_packed_ref());
-        }
-        self.intern_canonical(canonical)
-    }
-
-    /// The id of a canonical state too large to pack, adding it if new; `(id, is_new)`.
-    fn intern_canonical(&mut self, canonical: CanonicalState) -> (usize, bool) {
-        let hash = canonical.hash_value();
-        let same = |s: &Stored| matches!(s, Stored::General(g) if **g == canonical);
-        match self.find(hash, same) {
-            Ok(id) => (id, false),
-            Err(last) => (
-                self.push(hash, last, Stored::General(Box::new(canonical))),
-                true,
-            ),
-        }
+        Err(g) => table.intern_canonical(expansion.general[g].clone()).0,
     }
 }
 
@@ -387,7 +296,7 @@ enum At<'a> {
     /// to pack asks for it.
     Packed {
         prepared: PreparedPacked<'a>,
-        state: &'a PackedState,
+        state: PackedRef<'a>,
         vocab: &'a Arc<Vocabulary>,
         model: OnceCell<KripkeModel>,
     },
@@ -413,7 +322,7 @@ impl At<'_> {
 
     fn all_reflexive(&self) -> bool {
         match self {
-            At::Packed { state, .. } => state.as_packed_ref().all_reflexive(),
+            At::Packed { state, .. } => state.all_reflexive(),
             At::Model(prepared) => all_reflexive(prepared.model()),
         }
     }
@@ -468,13 +377,13 @@ impl<'t> StateSpace<'t> {
     /// so).
     #[must_use]
     pub fn model(&self, id: usize) -> Cow<'_, KripkeModel> {
-        match &self.table.states[id] {
-            Stored::Packed(packed) => Cow::Owned(
+        match self.table.get(id) {
+            StoredRef::Packed(packed) => Cow::Owned(
                 packed
                     .to_model(&self.task.vocab)
                     .expect("states are packed over the task's vocabulary"),
             ),
-            Stored::General(canonical) => Cow::Borrowed(canonical.model()),
+            StoredRef::General(canonical) => Cow::Borrowed(canonical.model()),
         }
     }
 
@@ -487,13 +396,13 @@ impl<'t> StateSpace<'t> {
     /// The number of distinct states met.
     #[must_use]
     pub fn len(&self) -> usize {
-        self.table.states.len()
+        self.table.len()
     }
 
     /// Whether no state was met (never: the initial state is state 0).
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.table.states.is_empty()
+        self.table.len() == 0
     }
 
     /// The id of `model`'s canonical state, adding it if new; returns `(id, is_new)`.
@@ -509,13 +418,11 @@ impl<'t> StateSpace<'t> {
     ///
     /// A formula that does not fit the vocabulary.
     pub fn satisfies(&mut self, id: usize, formula: &Formula) -> Result<bool, CheckError> {
-        match &self.table.states[id] {
-            Stored::Packed(packed) => {
-                packed
-                    .as_packed_ref()
-                    .satisfies(&self.task.vocab, formula, &mut self.cache)
+        match self.table.get(id) {
+            StoredRef::Packed(packed) => {
+                packed.satisfies(&self.task.vocab, formula, &mut self.cache)
             }
-            Stored::General(canonical) => canonical.model().satisfies(formula),
+            StoredRef::General(canonical) => canonical.model().satisfies(formula),
         }
     }
 
@@ -530,12 +437,11 @@ impl<'t> StateSpace<'t> {
         }
         // Where every relation is reflexive the strict reading is the plain one, which the
         // packed words can answer without building the model.
-        let plain = match &self.table.states[id] {
-            Stored::Packed(packed) => {
-                self.config.semantics() == Semantics::Lenient
-                    || packed.as_packed_ref().all_reflexive()
+        let plain = match self.table.get(id) {
+            StoredRef::Packed(packed) => {
+                self.config.semantics() == Semantics::Lenient || packed.all_reflexive()
             }
-            Stored::General(_) => false,
+            StoredRef::General(_) => false,
         };
         let holds = if plain {
             self.satisfies(id, &self.task.goal)?
@@ -616,17 +522,16 @@ impl<'t> StateSpace<'t> {
         out: &mut Expansion,
     ) -> Result<(), SearchError> {
         out.clear();
-        let at = match &self.table.states[id] {
-            Stored::Packed(packed) => At::Packed {
+        let at = match self.table.get(id) {
+            StoredRef::Packed(packed) => At::Packed {
                 prepared: packed
-                    .as_packed_ref()
                     .prepare(&self.task.vocab)
                     .expect("states are packed over the task's vocabulary"),
                 state: packed,
                 vocab: &self.task.vocab,
                 model: OnceCell::new(),
             },
-            Stored::General(canonical) => At::Model(canonical.model().prepare()),
+            StoredRef::General(canonical) => At::Model(canonical.model().prepare()),
         };
         // Where every relation is reflexive, knowledge is factive and never vacuous, so the
         // strict reading of a precondition is its plain reading.
@@ -710,10 +615,10 @@ impl<'t> StateSpace<'t> {
         mut visit: impl FnMut(&mut Self, Applied) -> Result<bool, SearchError>,
     ) -> Result<bool, SearchError> {
         for (action, whole, outcomes) in &expansion.applied {
-            let whole_id = self.table.intern_result(expansion, *whole);
+            let whole_id = intern_result(&mut self.table, expansion, *whole);
             let outcomes: Vec<(EventId, usize)> = expansion.outcomes[outcomes.clone()]
                 .iter()
-                .map(|&(event, result)| (event, self.table.intern_result(expansion, result)))
+                .map(|&(event, result)| (event, intern_result(&mut self.table, expansion, result)))
                 .collect();
             self.stats.states = self.len();
             self.stats.generations += if outcomes.is_empty() {

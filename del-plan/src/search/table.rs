@@ -1,0 +1,122 @@
+//! The distinct states a search has met, in order of meeting, with duplicate detection:
+//! packed states in one arena of words, the rare larger ones as canonical models.
+//!
+//! A lookup costs one probe of the hash table, whose entries carry the state's place in the
+//! arena, and one comparison of contiguous words: no pointer to chase per state, and no
+//! allocation per new state.
+
+use del_core::{CanonicalState, KripkeModel, PackedRef, PackedState};
+use hashbrown::HashTable;
+
+/// Where a state is: a packed state starts at `arena[offset]` (its header says how long it
+/// is); a general one is `general[index]`, marked by the high bit.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+struct Place(u64);
+
+const GENERAL: u64 = 1 << 63;
+
+/// A state of the table, borrowed.
+#[derive(Copy, Clone, Debug)]
+pub(super) enum StoredRef<'a> {
+    Packed(PackedRef<'a>),
+    General(&'a CanonicalState),
+}
+
+/// The distinct states met, numbered in the order they were met.
+#[derive(Debug, Default)]
+pub(super) struct StateTable {
+    /// The place of each state.
+    places: Vec<Place>,
+    /// Packed states, one after the other.
+    arena: Vec<u64>,
+    /// States too large to pack.
+    general: Vec<CanonicalState>,
+    /// Every state's id, found by the state's hash.
+    index: HashTable<(u32, Place)>,
+    /// Whether the goal holds at each state, once tested.
+    pub(super) goal: Vec<Option<bool>>,
+}
+
+impl StateTable {
+    /// The number of states.
+    pub(super) fn len(&self) -> usize {
+        self.places.len()
+    }
+
+    /// State `id`.
+    pub(super) fn get(&self, id: usize) -> StoredRef<'_> {
+        stored_at(&self.arena, &self.general, self.places[id])
+    }
+
+    fn push(&mut self, hash: u64, place: Place) -> usize {
+        let id = self.places.len();
+        self.places.push(place);
+        self.goal.push(None);
+        let id32 = u32::try_from(id).expect("fewer than 2^32 states");
+        // Growing the table rehashes from the arena: no hash is stored per state.
+        let (arena, general) = (&self.arena, &self.general);
+        let rehash = |&(_, place): &(u32, Place)| match stored_at(arena, general, place) {
+            StoredRef::Packed(packed) => packed.hash_value(),
+            StoredRef::General(canonical) => canonical.hash_value(),
+        };
+        self.index.insert_unique(hash, (id32, place), rehash);
+        id
+    }
+
+    /// The id of a packed state, adding it if new; `(id, is_new)`.
+    pub(super) fn intern_packed(&mut self, packed: PackedRef<'_>) -> (usize, bool) {
+        let hash = packed.hash_value();
+        let words = packed.words();
+        let arena = &self.arena;
+        let found = self.index.find(hash, |&(_, place)| {
+            place.0 & GENERAL == 0 && {
+                let start = place.0 as usize;
+                arena.get(start..start + words.len()) == Some(words)
+            }
+        });
+        if let Some(&(id, _)) = found {
+            return (id as usize, false);
+        }
+        let place = Place(self.arena.len() as u64);
+        self.arena.extend_from_slice(words);
+        (self.push(hash, place), true)
+    }
+
+    /// The id of a canonical state too large to pack, adding it if new; `(id, is_new)`.
+    pub(super) fn intern_canonical(&mut self, canonical: CanonicalState) -> (usize, bool) {
+        let hash = canonical.hash_value();
+        let general = &self.general;
+        let found = self.index.find(hash, |&(_, place)| {
+            place.0 & GENERAL != 0 && general[(place.0 & !GENERAL) as usize] == canonical
+        });
+        if let Some(&(id, _)) = found {
+            return (id as usize, false);
+        }
+        let place = Place(GENERAL | self.general.len() as u64);
+        self.general.push(canonical);
+        (self.push(hash, place), true)
+    }
+
+    /// The id of `model`'s canonical state (packed if it fits), adding it if new.
+    pub(super) fn intern_model(&mut self, model: &KripkeModel) -> (usize, bool) {
+        let canonical = model.canonical();
+        match PackedState::from_canonical(&canonical) {
+            Some(packed) => self.intern_packed(packed.as_packed_ref()),
+            None => self.intern_canonical(canonical),
+        }
+    }
+}
+
+/// The state at `place` of these arrays (a free function, so that the table's index can be
+/// rehashed while it is borrowed).
+fn stored_at<'a>(arena: &'a [u64], general: &'a [CanonicalState], place: Place) -> StoredRef<'a> {
+    if place.0 & GENERAL != 0 {
+        return StoredRef::General(&general[(place.0 & !GENERAL) as usize]);
+    }
+    let start = place.0 as usize;
+    let len = PackedRef::len_from_header(arena[start]);
+    StoredRef::Packed(
+        PackedRef::from_words(&arena[start..start + len])
+            .expect("the arena holds the words of packed states"),
+    )
+}
