@@ -126,8 +126,8 @@ enum Command {
         /// Stop after this many seconds.
         #[arg(long)]
         time_limit: Option<f64>,
-        /// Threads for breadth-first search (default: every core); the plan does not depend
-        /// on it.
+        /// Threads for breadth-first search's expansions (default 1); the plan and the
+        /// statistics do not depend on it.
         #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
         threads: Option<u32>,
     },
