@@ -259,14 +259,7 @@ fn plan(
                         .join("\n");
                     (true, policy.to_json(), text, stats, shape, Some(policy))
                 }
-                other => (
-                    false,
-                    Value::Null,
-                    describe(&other, task, config),
-                    stats,
-                    (0, 0, 0),
-                    None,
-                ),
+                other => not_solved(describe(&other, task, config), stats),
             }
         }
         _ => {
@@ -282,14 +275,7 @@ fn plan(
                     let text = seq.names.join(" ");
                     (true, json!(seq.names), text, stats, (n, n, 1), None)
                 }
-                other => (
-                    false,
-                    Value::Null,
-                    describe(&other, task, config),
-                    stats,
-                    (0, 0, 0),
-                    None,
-                ),
+                other => not_solved(describe(&other, task, config), stats),
             }
         }
     };
@@ -323,6 +309,21 @@ fn plan(
     } else {
         ExitCode::from(1)
     })
+}
+
+/// What `plan` reports when a planner found no plan: no policy, no shape, and why.
+fn not_solved(
+    why: String,
+    stats: Stats,
+) -> (
+    bool,
+    Value,
+    String,
+    Stats,
+    (usize, usize, usize),
+    Option<Policy>,
+) {
+    (false, Value::Null, why, stats, (0, 0, 0), None)
 }
 
 fn describe<P>(outcome: &Outcome<P>, task: &GroundTask, config: PlannerConfig) -> String {
