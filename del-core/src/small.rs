@@ -245,3 +245,132 @@ impl WordIndex {
         }
     }
 }
+
+impl WordIndex {
+    /// The worlds where every agent of `agents` considers some world possible.
+    fn serial_at(&self, agents: &[crate::ids::AgentId]) -> u64 {
+        (0..self.num_worlds).fold(0u64, |acc, w| {
+            let serial = agents.iter().all(|a| self.succ(a.index(), w) != 0);
+            acc | u64::from(serial) << w
+        })
+    }
+
+    /// The worlds that reach `targets` in one or more steps through `step`.
+    fn reaches(&self, targets: u64, step: impl Fn(usize) -> u64) -> u64 {
+        let preimage = |target: u64| {
+            (0..self.num_worlds).fold(0u64, |acc, w| acc | u64::from(step(w) & target != 0) << w)
+        };
+        let mut reached = preimage(targets);
+        loop {
+            let next = reached | preimage(reached);
+            if next == reached {
+                return reached;
+            }
+            reached = next;
+        }
+    }
+
+    /// [`KripkeModel::guarded_extension`] on words: the same definition, case for case (see
+    /// `frames.rs`), with `positive` the polarity of the position.
+    pub(crate) fn guarded<D: DynamicFallback + ?Sized>(
+        &self,
+        model: &D,
+        formula: &Formula,
+        positive: bool,
+        guard: crate::frames::Guard,
+    ) -> u64 {
+        use crate::frames::Guard;
+        let full = self.full();
+        let same = |f: &Formula| self.guarded(model, f, positive, guard);
+        let flip = |f: &Formula| self.guarded(model, f, !positive, guard);
+        // In a positive position a modality over `agents` whose content has extension
+        // `content` also demands seriality, and with the truthful guard the content itself.
+        let restrict = |s: u64, agents: &[crate::ids::AgentId], content: u64| {
+            if !positive {
+                return s;
+            }
+            let s = s & self.serial_at(agents);
+            if guard == Guard::Truthful {
+                s & content
+            } else {
+                s
+            }
+        };
+        match formula {
+            Formula::True | Formula::False | Formula::Atom(_) => self.eval(model, formula),
+            Formula::After { .. } | Formula::Announce(..) => self.eval(model, formula),
+            Formula::Not(f) => !flip(f) & full,
+            Formula::And(fs) => fs.iter().fold(full, |acc, f| acc & same(f)),
+            Formula::Or(fs) => fs.iter().fold(0, |acc, f| acc | same(f)),
+            Formula::Implies(a, b) => (!flip(a) & full) | same(b),
+            Formula::Iff(a, b) => ((!flip(a) & full) | same(b)) & ((!flip(b) & full) | same(a)),
+            Formula::OneOf(fs) => {
+                let holds: smallvec::SmallVec<[u64; 8]> = fs.iter().map(same).collect();
+                let fails: smallvec::SmallVec<[u64; 8]> =
+                    fs.iter().map(|f| !flip(f) & full).collect();
+                (0..fs.len()).fold(0, |out, i| {
+                    let only = (0..fs.len())
+                        .filter(|&j| j != i)
+                        .fold(holds[i], |acc, j| acc & fails[j]);
+                    out | only
+                })
+            }
+            Formula::Knows(a, f) => {
+                let inner = same(f);
+                restrict(self.boxed(inner, |w| self.succ(a.index(), w)), &[*a], inner)
+            }
+            Formula::KnowsWhether(a, f) => {
+                let succ = |w| self.succ(a.index(), w);
+                let s = self.boxed(same(f), succ) | self.boxed(!flip(f) & full, succ);
+                // Whether ψ is always true at the world: only seriality is demanded.
+                restrict(s, &[*a], full)
+            }
+            Formula::Everybody(g, f) => {
+                let members = g.members(self.num_agents);
+                let inner = same(f);
+                let s = members.iter().fold(full, |acc, a| {
+                    acc & self.boxed(inner, |w| self.succ(a.index(), w))
+                });
+                restrict(s, &members, inner)
+            }
+            Formula::Distributed(g, f) => {
+                let members = g.members(self.num_agents);
+                let inner = same(f);
+                let joint = |w: usize| {
+                    members
+                        .iter()
+                        .fold(full, |acc, a| acc & self.succ(a.index(), w))
+                };
+                let mut s = self.boxed(inner, joint);
+                if positive {
+                    s &= (0..self.num_worlds)
+                        .fold(0u64, |acc, w| acc | u64::from(joint(w) != 0) << w);
+                    if guard == Guard::Truthful {
+                        s &= inner;
+                    }
+                }
+                s
+            }
+            Formula::Common(g, f) => {
+                let members = g.members(self.num_agents);
+                let inner = same(f);
+                let step = |w: usize| {
+                    members
+                        .iter()
+                        .fold(0u64, |acc, a| acc | self.succ(a.index(), w))
+                };
+                let mut s = !self.reaches(!inner & full, step) & full;
+                if positive {
+                    // Every world reachable in zero or more steps must be serial for every
+                    // member: the worlds that can reach one that is not are out.
+                    let not_serial = !self.serial_at(&members) & full;
+                    s &= !(not_serial | self.reaches(not_serial, step));
+                    if guard == Guard::Truthful {
+                        s &= inner;
+                    }
+                }
+                s
+            }
+        }
+    }
+}

@@ -5,8 +5,9 @@
 //! planners use it: worlds no designated world reaches are never created.
 
 use crate::check::Evaluator;
-use crate::error::{EventError, EventErrorKind};
+use crate::error::{CheckError, EventError, EventErrorKind};
 use crate::event::{EventModel, Observability};
+use crate::formula::Formula;
 use crate::ids::{AgentId, EventId, FrameId, WorldId};
 use crate::model::{dedup_sorted, KripkeModel, Relation, Valuations};
 use crate::sets::WorldSet;
@@ -232,6 +233,44 @@ impl<'m> PreparedModel<'m> {
             failing.difference_with(&self.evaluator.eval(action.event(e).precondition()));
         }
         Ok(Applicability { failing })
+    }
+
+    /// [`KripkeModel::strict_extension`], with the same result (on words for a model of at
+    /// most 64 worlds).
+    ///
+    /// # Errors
+    ///
+    /// As [`KripkeModel::strict_extension`].
+    pub fn strict_extension(&self, formula: &Formula) -> Result<WorldSet, CheckError> {
+        let model = self.model();
+        match self.evaluator.words() {
+            Some(index) => {
+                crate::wellformed::check_formula(model.vocab(), formula)?;
+                let word = index.guarded(model, formula, true, crate::frames::Guard::Truthful);
+                Ok(WorldSet::from_word(model.num_worlds(), word))
+            }
+            None => model.strict_extension(formula),
+        }
+    }
+
+    /// Whether `action` is applicable in strict semantics: every designated world admits a
+    /// designated event whose precondition holds there on true knowledge
+    /// ([`KripkeModel::strict_extension`]).
+    ///
+    /// # Errors
+    ///
+    /// [`EventErrorKind::VocabularyMismatch`] if the action has another vocabulary.
+    pub fn strictly_applicable(&self, action: &EventModel) -> Result<bool, EventError> {
+        let model = self.model();
+        model.check_action(action)?;
+        let mut strictly = WorldSet::empty(model.num_worlds());
+        for e in action.designated().iter() {
+            let extension = self
+                .strict_extension(action.event(e).precondition())
+                .map_err(|e| EventError::new(EventErrorKind::IllFormedFormula, e.to_string()))?;
+            strictly.union_with(&extension);
+        }
+        Ok(model.designated().is_subset(&strictly))
     }
 
     /// The product update of [`KripkeModel::update_with`], with the same result.

@@ -80,6 +80,30 @@ proptest! {
     }
 
     #[test]
+    fn strict_truth_on_words_is_strict_truth(m in arb_model(30), f in arb_formula(), action in arb_event_model()) {
+        let prepared = m.prepare();
+        prop_assert_eq!(prepared.strict_extension(&f).unwrap(), m.strict_extension(&f).unwrap());
+        let mut strictly = del_core::WorldSet::empty(m.num_worlds());
+        for e in action.designated().iter() {
+            strictly.union_with(&m.strict_extension(action.event(e).precondition()).unwrap());
+        }
+        let expected = m.designated().is_subset(&strictly);
+        prop_assert_eq!(prepared.strictly_applicable(&action).unwrap(), expected);
+        // The same at the packed state (its canonical model, which is bisimilar).
+        let state = PackedState::of_model(&m).unwrap();
+        let canonical = state.to_model(m.vocab()).unwrap();
+        let packed = state.as_packed_ref().prepare(m.vocab()).unwrap();
+        prop_assert_eq!(
+            packed.strict_extension(&f).unwrap(),
+            canonical.strict_extension(&f).unwrap().as_words().first().copied().unwrap_or(0)
+        );
+        prop_assert_eq!(
+            packed.strictly_applicable(&action).unwrap(),
+            canonical.prepare().strictly_applicable(&action).unwrap()
+        );
+    }
+
+    #[test]
     fn packing_round_trips_through_the_canonical_model(m in arb_model(40)) {
         let canonical = m.canonical();
         let Some(packed) = PackedState::from_canonical(&canonical) else {
@@ -104,6 +128,11 @@ proptest! {
         prop_assert_eq!(
             packed.as_packed_ref().satisfies(m.vocab(), &f, &mut cache).unwrap(),
             m.satisfies(&f).unwrap()
+        );
+        let strictly = m.designated().is_subset(&m.strict_extension(&f).unwrap());
+        prop_assert_eq!(
+            packed.as_packed_ref().strictly_satisfies(m.vocab(), &f, &mut cache).unwrap(),
+            strictly
         );
     }
 }

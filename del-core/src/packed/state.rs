@@ -7,6 +7,7 @@ use super::{
 };
 use crate::bisim::CanonicalState;
 use crate::error::{CheckError, EventError, EventErrorKind, ModelError, ModelErrorKind};
+use crate::event::EventModel;
 use crate::formula::Formula;
 use crate::ids::WorldId;
 use crate::model::{vocab_equal, KripkeModel, Relation, Valuations};
@@ -187,6 +188,37 @@ impl<'a> PackedRef<'a> {
         formula: &Formula,
         cache: &mut PackedCache,
     ) -> Result<bool, CheckError> {
+        self.holds_everywhere(vocab, formula, cache, |index, unpacked| {
+            index.eval(unpacked, formula)
+        })
+    }
+
+    /// Whether `formula` holds at every designated world on true knowledge
+    /// ([`KripkeModel::strict_extension`]), evaluated on the packed words.
+    ///
+    /// # Errors
+    ///
+    /// As [`satisfies`](Self::satisfies).
+    pub fn strictly_satisfies(
+        self,
+        vocab: &Arc<Vocabulary>,
+        formula: &Formula,
+        cache: &mut PackedCache,
+    ) -> Result<bool, CheckError> {
+        self.holds_everywhere(vocab, formula, cache, |index, unpacked| {
+            index.guarded(unpacked, formula, true, crate::frames::Guard::Truthful)
+        })
+    }
+
+    /// Whether the extension `extension` computes on the state's word index contains every
+    /// designated world, once `formula` and the vocabulary are checked.
+    fn holds_everywhere(
+        self,
+        vocab: &Arc<Vocabulary>,
+        formula: &Formula,
+        cache: &mut PackedCache,
+        extension: impl FnOnce(&WordIndex, &Unpacked<'_>) -> u64,
+    ) -> Result<bool, CheckError> {
         check_formula(vocab, formula)?;
         self.check_vocab(vocab).map_err(|e| {
             CheckError::new(
@@ -194,9 +226,8 @@ impl<'a> PackedRef<'a> {
                 e.culprit().to_owned(),
             )
         })?;
-        let n = self.num_worlds();
         cache.index.refill(
-            n,
+            self.num_worlds(),
             vocab.num_atoms(),
             self.stride(),
             self.valuations(),
@@ -207,8 +238,7 @@ impl<'a> PackedRef<'a> {
             vocab,
             model: OnceCell::new(),
         };
-        let extension = cache.index.eval(&unpacked, formula);
-        Ok(self.designated_word() & !extension == 0)
+        Ok(self.designated_word() & !extension(&cache.index, &unpacked) == 0)
     }
 }
 
@@ -411,6 +441,48 @@ impl PreparedPacked<'_> {
             valuations: state.valuations(),
         };
         Ok(packed_update(&source, action, config, split, cache))
+    }
+}
+
+impl PreparedPacked<'_> {
+    /// [`KripkeModel::strict_extension`] at the state's model, on words (bit `w` for world
+    /// `w`).
+    ///
+    /// # Errors
+    ///
+    /// As [`KripkeModel::strict_extension`].
+    pub fn strict_extension(&self, formula: &Formula) -> Result<u64, CheckError> {
+        check_formula(self.unpacked.vocab, formula)?;
+        Ok(self.index.guarded(
+            &self.unpacked,
+            formula,
+            true,
+            crate::frames::Guard::Truthful,
+        ))
+    }
+
+    /// Whether `action` is applicable at the state in strict semantics, as
+    /// [`PreparedModel::strictly_applicable`](crate::PreparedModel::strictly_applicable) at
+    /// its model.
+    ///
+    /// # Errors
+    ///
+    /// [`EventErrorKind::VocabularyMismatch`] if the action has another vocabulary.
+    pub fn strictly_applicable(&self, action: &EventModel) -> Result<bool, EventError> {
+        let vocab = self.unpacked.vocab;
+        if !(Arc::ptr_eq(vocab, action.vocab()) || vocab_equal(vocab, action.vocab())) {
+            return Err(EventError::new(
+                EventErrorKind::VocabularyMismatch,
+                action.name().to_owned(),
+            ));
+        }
+        let mut strictly = 0u64;
+        for e in action.designated().iter() {
+            strictly |= self
+                .strict_extension(action.event(e).precondition())
+                .map_err(|e| EventError::new(EventErrorKind::IllFormedFormula, e.to_string()))?;
+        }
+        Ok(self.unpacked.state.designated_word() & !strictly == 0)
     }
 }
 

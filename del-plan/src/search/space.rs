@@ -326,6 +326,15 @@ impl At<'_> {
             At::Model(prepared) => all_reflexive(prepared.model()),
         }
     }
+
+    /// Whether the action is applicable in strict semantics (on words where the state is
+    /// small).
+    fn strictly_applicable(&self, action: &EventModel) -> Result<bool, SearchError> {
+        Ok(match self {
+            At::Packed { prepared, .. } => prepared.strictly_applicable(action)?,
+            At::Model(prepared) => prepared.strictly_applicable(action)?,
+        })
+    }
 }
 
 /// Canonical states, numbered in the order they were met.
@@ -435,18 +444,17 @@ impl<'t> StateSpace<'t> {
         if let Some(known) = self.table.goal[id] {
             return Ok(known);
         }
-        // Where every relation is reflexive the strict reading is the plain one, which the
-        // packed words can answer without building the model.
-        let plain = match self.table.get(id) {
-            StoredRef::Packed(packed) => {
-                self.config.semantics() == Semantics::Lenient || packed.all_reflexive()
+        let goal = &self.task.goal;
+        let holds = match self.table.get(id) {
+            StoredRef::Packed(packed) => match self.config.semantics() {
+                Semantics::Lenient => packed.satisfies(&self.task.vocab, goal, &mut self.cache)?,
+                Semantics::Strict => {
+                    packed.strictly_satisfies(&self.task.vocab, goal, &mut self.cache)?
+                }
+            },
+            StoredRef::General(canonical) => {
+                goal_holds(canonical.model(), goal, self.config.semantics())?
             }
-            StoredRef::General(_) => false,
-        };
-        let holds = if plain {
-            self.satisfies(id, &self.task.goal)?
-        } else {
-            goal_holds(&self.model(id), &self.task.goal, self.config.semantics())?
         };
         self.table.goal[id] = Some(holds);
         Ok(holds)
@@ -557,7 +565,7 @@ impl<'t> StateSpace<'t> {
         let compiled = &self.actions[action];
         // Strict applicability implies plain applicability, so a state where the action is
         // refused strictly costs no product at all.
-        if check_strictly && !strictly_failing(at.model(), compiled.action())?.is_empty() {
+        if check_strictly && !at.strictly_applicable(compiled.action())? {
             return Ok(());
         }
         let config = self.task.update;
