@@ -15,9 +15,10 @@
 //!    state into its outcomes (the designated worlds grouped by designated event: what the
 //!    executor observes). The heuristic, 0 at goal states and 1 elsewhere, is admissible.
 //!    The search expands every unexpanded tip of the best partial solution graph, then
-//!    revises values by Bellman sweeps over the expanded nodes until they are stable (values
-//!    above the number of states are infinite: they could only come from a cycle), and stops
-//!    when the best solution graph has no tip.
+//!    revises values to the fixed point of the Bellman equations over the expanded nodes,
+//!    propagating changes from the new tips upwards (values above the number of states are
+//!    infinite: they could only come from a cycle), and stops when the best solution graph
+//!    has no tip.
 //! 2. **Size under a depth bound**: a memoised search over (state, remaining depth) finds the
 //!    smallest tree of that depth, pruned by the depth values of phase 1 (lower bounds).
 //!
@@ -51,6 +52,8 @@ struct Graph<'t> {
     best: Vec<Option<usize>>,
     /// Expanded states in order of expansion.
     expanded: Vec<usize>,
+    /// The expanded states with an AND node that has each state as an outcome.
+    parents: Vec<Vec<usize>>,
 }
 
 impl<'t> Graph<'t> {
@@ -61,6 +64,7 @@ impl<'t> Graph<'t> {
             self.value.push(h);
             self.ands.push(None);
             self.best.push(None);
+            self.parents.push(Vec::new());
         }
         Ok(())
     }
@@ -81,9 +85,15 @@ impl<'t> Graph<'t> {
             }
             Ok(false)
         })?;
+        self.grow()?;
+        for and in &ands {
+            for &(_, o) in &and.outcomes {
+                self.parents[o].push(state);
+            }
+        }
         self.ands[state] = Some(ands);
         self.expanded.push(state);
-        self.grow()
+        Ok(())
     }
 
     fn and_value(&self, and: &AndNode) -> u32 {
@@ -96,43 +106,71 @@ impl<'t> Graph<'t> {
         worst.saturating_add(1)
     }
 
-    /// Bellman sweeps over the expanded states until no value changes.
-    fn revise(&mut self) -> Result<(), SearchError> {
+    /// Revises values after `expanded_now` were expanded, to the fixed point that Bellman
+    /// sweeps over every expanded state would reach, by propagating changes upwards: a state
+    /// is recomputed when it was just expanded, when an outcome of one of its AND nodes
+    /// changed value, or when it is infinite (the cap on finite values grows with the state
+    /// space, so an infinite value may come back). Values start below the fixed point and
+    /// only rise, so the order of recomputation does not change where they end.
+    fn revise(&mut self, expanded_now: &[usize]) -> Result<(), SearchError> {
         let cap = u32::try_from(self.space.len()).unwrap_or(INFINITE - 1) + 1;
-        loop {
-            let mut changed = false;
-            for k in (0..self.expanded.len()).rev() {
-                let state = self.expanded[k];
-                if self.space.is_goal(state)? {
-                    continue;
-                }
-                let ands = self.ands[state]
-                    .as_ref()
-                    .expect("expanded states have AND nodes");
-                let mut best: Option<(u32, usize)> = None;
-                for (i, and) in ands.iter().enumerate() {
-                    let v = self.and_value(and);
-                    if best.is_none_or(|(b, _)| v < b) {
-                        best = Some((v, i));
-                    }
-                }
-                let (mut v, choice) = match best {
-                    Some((v, i)) => (v, Some(i)),
-                    None => (INFINITE, None),
-                };
-                if v > cap {
-                    v = INFINITE;
-                }
-                if v != self.value[state] || choice != self.best[state] {
-                    changed |= v != self.value[state];
-                    self.value[state] = v;
-                    self.best[state] = choice;
-                }
-            }
-            if !changed {
-                return Ok(());
+        let mut queued = vec![false; self.value.len()];
+        let mut queue: std::collections::VecDeque<usize> = std::collections::VecDeque::new();
+        let infinite = self
+            .expanded
+            .iter()
+            .copied()
+            .filter(|&s| self.value[s] == INFINITE);
+        for state in expanded_now.iter().copied().chain(infinite) {
+            if !std::mem::replace(&mut queued[state], true) {
+                queue.push_back(state);
             }
         }
+        while let Some(state) = queue.pop_front() {
+            queued[state] = false;
+            if self.space.is_goal(state)? {
+                continue;
+            }
+            let Some((v, choice)) = self.bellman(state, cap) else {
+                continue;
+            };
+            self.best[state] = choice;
+            if v != self.value[state] {
+                self.value[state] = v;
+                for &parent in &self.parents[state] {
+                    if !std::mem::replace(&mut queued[parent], true) {
+                        queue.push_back(parent);
+                    }
+                }
+            }
+        }
+        // What a full sweep over the expanded states would find: nothing left to change.
+        // (Goal states are never expanded.)
+        debug_assert!(
+            self.expanded
+                .iter()
+                .all(|&s| self.bellman(s, cap) == Some((self.value[s], self.best[s]))),
+            "revision stopped short of the fixed point"
+        );
+        Ok(())
+    }
+
+    /// The value and best AND node of an expanded state by the Bellman equation (values
+    /// above `cap` are infinite), or `None` for a state that is not expanded.
+    fn bellman(&self, state: usize, cap: u32) -> Option<(u32, Option<usize>)> {
+        let ands = self.ands[state].as_ref()?;
+        let mut best: Option<(u32, usize)> = None;
+        for (i, and) in ands.iter().enumerate() {
+            let v = self.and_value(and);
+            if best.is_none_or(|(b, _)| v < b) {
+                best = Some((v, i));
+            }
+        }
+        let (v, choice) = match best {
+            Some((v, i)) => (v, Some(i)),
+            None => (INFINITE, None),
+        };
+        Some((if v > cap { INFINITE } else { v }, choice))
     }
 
     /// The unexpanded states of the best partial solution graph.
@@ -169,6 +207,7 @@ pub(super) fn search(
         value: Vec::new(),
         best: Vec::new(),
         expanded: Vec::new(),
+        parents: Vec::new(),
     };
     graph.grow()?;
     if graph.space.is_goal(0)? {
@@ -186,10 +225,10 @@ pub(super) fn search(
         if tips.is_empty() {
             break;
         }
-        for tip in tips {
+        for &tip in &tips {
             graph.expand(tip)?;
         }
-        graph.revise()?;
+        graph.revise(&tips)?;
         if graph.value[0] == INFINITE {
             return Ok((Outcome::Unsolvable, graph.space.finish()));
         }
