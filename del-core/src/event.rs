@@ -9,7 +9,7 @@
 use crate::error::{EventError, EventErrorKind};
 use crate::formula::Formula;
 use crate::ids::{AgentId, AtomId, EventId, FrameId};
-use crate::model::vocab_equal;
+use crate::model::same_vocabulary;
 use crate::sets::EventSet;
 use crate::vocab::Vocabulary;
 use crate::wellformed::check_formula;
@@ -141,7 +141,7 @@ impl PartialEq for EventModel {
             && self.frames == other.frames
             && self.observability == other.observability
             && self.designated == other.designated
-            && (Arc::ptr_eq(&self.vocab, &other.vocab) || vocab_equal(&self.vocab, &other.vocab))
+            && same_vocabulary(&self.vocab, &other.vocab)
     }
 }
 

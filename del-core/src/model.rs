@@ -619,7 +619,7 @@ impl KripkeModel {
     /// Whether two models share a vocabulary (the same `Arc`, or equal contents).
     #[must_use]
     pub fn same_vocab(&self, other: &Arc<Vocabulary>) -> bool {
-        Arc::ptr_eq(&self.vocab, other) || vocab_equal(&self.vocab, other)
+        same_vocabulary(&self.vocab, other)
     }
 }
 
@@ -636,6 +636,12 @@ pub(crate) fn dedup_sorted(row: &mut [WorldId]) -> usize {
         }
     }
     kept
+}
+
+/// Whether two shared vocabularies are the same one or equal (the pointer test first: it is
+/// what nearly every call meets).
+pub(crate) fn same_vocabulary(a: &Arc<Vocabulary>, b: &Arc<Vocabulary>) -> bool {
+    Arc::ptr_eq(a, b) || vocab_equal(a, b)
 }
 
 /// Whether two vocabularies have the same agents and atoms in the same order.

@@ -7,7 +7,6 @@
 //! the property tests check it against the naive reference evaluator.
 
 use crate::formula::Formula;
-use crate::ids::WorldId;
 use crate::model::KripkeModel;
 
 /// Where the word evaluator sends the dynamic modalities (`[E, e]ψ`, `[!ψ]φ`), which build an
@@ -30,6 +29,19 @@ impl DynamicFallback for KripkeModel {
 /// The largest model the word evaluator handles.
 pub(crate) const MAX_WORLDS: usize = 64;
 
+/// Each agent's successor set at each world of `model` (at most 64 worlds) as a word, agent
+/// by agent: the layout of [`WordIndex`] and of packed states.
+pub(crate) fn successor_words(model: &KripkeModel) -> impl Iterator<Item = u64> + '_ {
+    model.vocab.agents().flat_map(move |a| {
+        model.worlds().map(move |w| {
+            model
+                .successors(a, w)
+                .iter()
+                .fold(0u64, |acc, v| acc | 1 << v.index())
+        })
+    })
+}
+
 /// Per-model words: each atom's extension, and each agent's successor set at each world.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct WordIndex {
@@ -44,36 +56,15 @@ impl WordIndex {
     pub(crate) fn new(model: &KripkeModel) -> Self {
         let n = model.num_worlds();
         debug_assert!(n <= MAX_WORLDS);
-        // Transposing the valuations a set bit at a time costs what the true atoms number,
-        // not atoms × worlds.
-        let mut atoms = vec![0u64; model.vocab.num_atoms()];
-        for w in 0..n {
-            for (k, &word) in model.valuations.world(WorldId::new(w)).iter().enumerate() {
-                let mut bits = word;
-                while bits != 0 {
-                    let b = bits.trailing_zeros() as usize;
-                    atoms[k * 64 + b] |= 1 << w;
-                    bits &= bits - 1;
-                }
-            }
-        }
-        let mut successors = Vec::with_capacity(model.vocab.num_agents() * n);
-        for a in model.vocab.agents() {
-            for w in model.worlds() {
-                successors.push(
-                    model
-                        .successors(a, w)
-                        .iter()
-                        .fold(0u64, |acc, v| acc | 1 << v.index()),
-                );
-            }
-        }
-        Self {
-            atoms,
-            successors,
-            num_worlds: n,
-            num_agents: model.vocab.num_agents(),
-        }
+        let mut index = Self::default();
+        index.refill(
+            n,
+            model.vocab.num_atoms(),
+            model.valuations.stride(),
+            model.valuations.as_words(),
+            successor_words(model),
+        );
+        index
     }
 
     /// Rebuilds the index, reusing its buffers, for `num_worlds` worlds whose valuations are
@@ -85,9 +76,11 @@ impl WordIndex {
         num_atoms: usize,
         stride: usize,
         valuations: &[u64],
-        successors: &[u64],
+        successors: impl IntoIterator<Item = u64>,
     ) {
         debug_assert!(num_worlds <= MAX_WORLDS);
+        // Transposing the valuations a set bit at a time costs what the true atoms number,
+        // not atoms × worlds.
         self.atoms.clear();
         self.atoms.resize(num_atoms, 0);
         for (w, world) in valuations.chunks_exact(stride).enumerate() {
@@ -101,9 +94,9 @@ impl WordIndex {
             }
         }
         self.successors.clear();
-        self.successors.extend_from_slice(successors);
+        self.successors.extend(successors);
         self.num_worlds = num_worlds;
-        self.num_agents = successors.len() / num_worlds.max(1);
+        self.num_agents = self.successors.len() / num_worlds.max(1);
     }
 
     /// The extension of an atom.

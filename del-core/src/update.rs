@@ -9,8 +9,10 @@ use crate::error::{CheckError, EventError, EventErrorKind};
 use crate::event::{EventModel, Observability};
 use crate::formula::Formula;
 use crate::ids::{AgentId, EventId, FrameId, WorldId};
-use crate::model::{dedup_sorted, KripkeModel, Relation, Valuations};
+use crate::model::{dedup_sorted, same_vocabulary, KripkeModel, Relation, Valuations};
 use crate::sets::WorldSet;
+use crate::vocab::Vocabulary;
+use std::sync::Arc;
 
 /// How conditional observability (EPDDL's `if … else` observability conditions) picks an
 /// agent's frame.
@@ -196,14 +198,23 @@ impl KripkeModel {
     }
 
     pub(crate) fn check_action(&self, action: &EventModel) -> Result<(), EventError> {
-        if self.same_vocab(action.vocab()) {
-            Ok(())
-        } else {
-            Err(EventError::new(
-                EventErrorKind::VocabularyMismatch,
-                action.name().to_owned(),
-            ))
-        }
+        check_action_vocab(&self.vocab, action)
+    }
+}
+
+/// Checks that `action` is over `vocab` (the same vocabulary or an equal one), as every
+/// update of a model or of a packed state over `vocab` needs.
+pub(crate) fn check_action_vocab(
+    vocab: &Arc<Vocabulary>,
+    action: &EventModel,
+) -> Result<(), EventError> {
+    if same_vocabulary(vocab, action.vocab()) {
+        Ok(())
+    } else {
+        Err(EventError::new(
+            EventErrorKind::VocabularyMismatch,
+            action.name().to_owned(),
+        ))
     }
 }
 
@@ -253,14 +264,14 @@ impl<'m> PreparedModel<'m> {
         }
     }
 
-    /// Whether `action` is applicable in strict semantics: every designated world admits a
-    /// designated event whose precondition holds there on true knowledge
-    /// ([`KripkeModel::strict_extension`]).
+    /// The designated worlds at which no designated event of `action` has its precondition
+    /// hold on true knowledge ([`KripkeModel::strict_extension`]): where strict
+    /// applicability fails.
     ///
     /// # Errors
     ///
     /// [`EventErrorKind::VocabularyMismatch`] if the action has another vocabulary.
-    pub fn strictly_applicable(&self, action: &EventModel) -> Result<bool, EventError> {
+    pub fn strictly_failing(&self, action: &EventModel) -> Result<WorldSet, EventError> {
         let model = self.model();
         model.check_action(action)?;
         let mut strictly = WorldSet::empty(model.num_worlds());
@@ -270,7 +281,19 @@ impl<'m> PreparedModel<'m> {
                 .map_err(|e| EventError::new(EventErrorKind::IllFormedFormula, e.to_string()))?;
             strictly.union_with(&extension);
         }
-        Ok(model.designated().is_subset(&strictly))
+        let mut failing = model.designated().clone();
+        failing.difference_with(&strictly);
+        Ok(failing)
+    }
+
+    /// Whether `action` is applicable in strict semantics: every designated world admits a
+    /// designated event whose precondition holds there on true knowledge.
+    ///
+    /// # Errors
+    ///
+    /// As [`strictly_failing`](Self::strictly_failing).
+    pub fn strictly_applicable(&self, action: &EventModel) -> Result<bool, EventError> {
+        Ok(self.strictly_failing(action)?.is_empty())
     }
 
     /// The product update of [`KripkeModel::update_with`], with the same result.

@@ -10,10 +10,10 @@ use crate::error::{CheckError, EventError, EventErrorKind, ModelError, ModelErro
 use crate::event::EventModel;
 use crate::formula::Formula;
 use crate::ids::WorldId;
-use crate::model::{vocab_equal, KripkeModel, Relation, Valuations};
+use crate::model::{KripkeModel, Relation, Valuations};
 use crate::sets::WorldSet;
-use crate::small::{DynamicFallback, WordIndex};
-use crate::update::UpdateConfig;
+use crate::small::{successor_words, DynamicFallback, WordIndex};
+use crate::update::{check_action_vocab, UpdateConfig};
 use crate::vocab::Vocabulary;
 use crate::wellformed::check_formula;
 use rustc_hash::FxHasher;
@@ -231,7 +231,7 @@ impl<'a> PackedRef<'a> {
             vocab.num_atoms(),
             self.stride(),
             self.valuations(),
-            self.successors(),
+            self.successors().iter().copied(),
         );
         let unpacked = Unpacked {
             state: self,
@@ -252,22 +252,27 @@ impl std::fmt::Debug for PackedRef<'_> {
 }
 
 /// A packed state that builds its model only if a dynamic modality asks for it.
+/// Its vocabulary is checked against the state before one is made, so the model always
+/// builds.
 struct Unpacked<'a> {
     state: PackedRef<'a>,
     vocab: &'a Arc<Vocabulary>,
-    model: OnceCell<Option<KripkeModel>>,
+    model: OnceCell<KripkeModel>,
+}
+
+impl Unpacked<'_> {
+    fn model(&self) -> &KripkeModel {
+        self.model.get_or_init(|| {
+            self.state
+                .to_model(self.vocab)
+                .expect("the vocabulary was checked against the state")
+        })
+    }
 }
 
 impl DynamicFallback for Unpacked<'_> {
     fn dynamic(&self, formula: &Formula) -> u64 {
-        // The vocabulary was checked before evaluation began, so the model always builds.
-        match self
-            .model
-            .get_or_init(|| self.state.to_model(self.vocab).ok())
-        {
-            Some(model) => model.dynamic(formula),
-            None => 0,
-        }
+        self.model().dynamic(formula)
     }
 }
 
@@ -327,16 +332,7 @@ impl PackedState {
         for w in model.worlds() {
             words.extend_from_slice(model.valuations().world(w));
         }
-        for a in model.vocab().agents() {
-            for w in model.worlds() {
-                words.push(
-                    model
-                        .successors(a, w)
-                        .iter()
-                        .fold(0u64, |acc, v| acc | 1 << v.index()),
-                );
-            }
-        }
+        words.extend(successor_words(model));
         Some(Self {
             words: words.into(),
         })
@@ -393,7 +389,7 @@ impl<'a> PackedRef<'a> {
             vocab.num_atoms(),
             self.stride(),
             self.valuations(),
-            self.successors(),
+            self.successors().iter().copied(),
         );
         Ok(PreparedPacked {
             index,
@@ -422,14 +418,7 @@ impl PreparedPacked<'_> {
         split: bool,
         cache: &mut PackedCache,
     ) -> Result<PackedUpdate, EventError> {
-        let vocab = self.unpacked.vocab;
-        let other = action.action().vocab();
-        if !(Arc::ptr_eq(vocab, other) || vocab_equal(vocab, other)) {
-            return Err(EventError::new(
-                EventErrorKind::VocabularyMismatch,
-                action.action().name().to_owned(),
-            ));
-        }
+        check_action_vocab(self.unpacked.vocab, action.action())?;
         let state = self.unpacked.state;
         let source = Source {
             index: &self.index,
@@ -444,7 +433,20 @@ impl PreparedPacked<'_> {
     }
 }
 
-impl PreparedPacked<'_> {
+impl<'a> PreparedPacked<'a> {
+    /// The state.
+    #[must_use]
+    pub fn state(&self) -> PackedRef<'a> {
+        self.unpacked.state
+    }
+
+    /// The state's model, built on first use (and shared with the dynamic modalities that
+    /// need it).
+    #[must_use]
+    pub fn model(&self) -> &KripkeModel {
+        self.unpacked.model()
+    }
+
     /// [`KripkeModel::strict_extension`] at the state's model, on words (bit `w` for world
     /// `w`).
     ///
@@ -469,13 +471,7 @@ impl PreparedPacked<'_> {
     ///
     /// [`EventErrorKind::VocabularyMismatch`] if the action has another vocabulary.
     pub fn strictly_applicable(&self, action: &EventModel) -> Result<bool, EventError> {
-        let vocab = self.unpacked.vocab;
-        if !(Arc::ptr_eq(vocab, action.vocab()) || vocab_equal(vocab, action.vocab())) {
-            return Err(EventError::new(
-                EventErrorKind::VocabularyMismatch,
-                action.name().to_owned(),
-            ));
-        }
+        check_action_vocab(self.unpacked.vocab, action)?;
         let mut strictly = 0u64;
         for e in action.designated().iter() {
             strictly |= self

@@ -2,16 +2,15 @@
 //! that decides applicability (strict or lenient), goal tests, and the search limits.
 
 use super::invariants::Invariants;
-use super::table::{StateTable, StoredRef};
+use super::table::{canonical_form, CanonicalForm, StateTable, StoredRef};
 use super::{PlannerConfig, SearchError, Semantics, Stats, StopReason};
 use crate::ground_task::GroundTask;
 use del_core::{
     AgentId, CanonicalState, CheckError, EventId, EventModel, Formula, KripkeModel, PackedAction,
-    PackedCache, PackedRef, PackedState, PackedUpdate, PreparedModel, PreparedPacked, UpdateConfig,
-    Vocabulary, WorldId, WorldSet,
+    PackedCache, PackedRef, PackedUpdate, PreparedModel, PreparedPacked, UpdateConfig, WorldId,
+    WorldSet,
 };
 use std::borrow::Cow;
-use std::cell::OnceCell;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -78,7 +77,7 @@ pub fn step_prepared(
     // Where every relation is reflexive, knowledge is factive and never vacuous, so the
     // strict reading of a precondition is its plain reading.
     if semantics == Semantics::Strict && !all_reflexive(model) {
-        if let Some(unfounded) = unfounded_worlds(model, action)? {
+        if let Some(unfounded) = unfounded_worlds(prepared, action)? {
             return Ok(StepResult::Unfounded(unfounded));
         }
     }
@@ -97,10 +96,10 @@ fn all_reflexive(model: &KripkeModel) -> bool {
 /// The designated worlds at which no designated event's precondition holds on true
 /// knowledge, and the agents to blame, or `None` if every designated world has one.
 fn unfounded_worlds(
-    model: &KripkeModel,
+    prepared: &PreparedModel<'_>,
     action: &EventModel,
-) -> Result<Option<Unfounded>, CheckError> {
-    let failing = strictly_failing(model, action)?;
+) -> Result<Option<Unfounded>, SearchError> {
+    let failing = prepared.strictly_failing(action)?;
     if failing.is_empty() {
         return Ok(None);
     }
@@ -109,18 +108,7 @@ fn unfounded_worlds(
         .iter()
         .map(|e| action.event(e).precondition())
         .collect();
-    Ok(Some(blame(model, &failing, &preconditions)?))
-}
-
-/// The designated worlds at which no designated event's precondition holds on true knowledge.
-fn strictly_failing(model: &KripkeModel, action: &EventModel) -> Result<WorldSet, CheckError> {
-    let mut strictly = WorldSet::empty(model.num_worlds());
-    for e in action.designated().iter() {
-        strictly.union_with(&model.strict_extension(action.event(e).precondition())?);
-    }
-    let mut failing = model.designated().clone();
-    failing.difference_with(&strictly);
-    Ok(failing)
+    Ok(Some(blame(prepared.model(), &failing, &preconditions)?))
 }
 
 /// The agents whose vacuous or false knowledge makes `formulas` hold at `failing`.
@@ -263,10 +251,9 @@ impl Expansion {
     }
 
     fn push_model(&mut self, model: &KripkeModel) -> usize {
-        let canonical = model.canonical();
-        match PackedState::from_canonical(&canonical) {
-            Some(packed) => self.push_packed(packed.as_packed_ref()),
-            None => {
+        match canonical_form(model) {
+            CanonicalForm::Packed(packed) => self.push_packed(packed.as_packed_ref()),
+            CanonicalForm::General(canonical) => {
                 self.general.push(canonical);
                 self.results.push(Err(self.general.len() - 1));
                 self.results.len() - 1
@@ -287,42 +274,27 @@ fn intern_result(table: &mut StateTable, expansion: &Expansion, k: usize) -> usi
     }
 }
 
-/// A state being expanded, prepared once for all the actions.
+/// A state being expanded, prepared once for all the actions (a packed state builds its
+/// model only if strict semantics or a product too large to pack asks for it).
 // There is one per expansion, on the stack: boxing the larger variant would cost more than
 // the space it saves.
 #[allow(clippy::large_enum_variant)]
 enum At<'a> {
-    /// A packed state; its model is built only if strict semantics or a product too large
-    /// to pack asks for it.
-    Packed {
-        prepared: PreparedPacked<'a>,
-        state: PackedRef<'a>,
-        vocab: &'a Arc<Vocabulary>,
-        model: OnceCell<KripkeModel>,
-    },
+    Packed(PreparedPacked<'a>),
     Model(PreparedModel<'a>),
 }
 
 impl At<'_> {
     fn model(&self) -> &KripkeModel {
         match self {
-            At::Packed {
-                state,
-                vocab,
-                model,
-                ..
-            } => model.get_or_init(|| {
-                state
-                    .to_model(vocab)
-                    .expect("states are packed over the task's vocabulary")
-            }),
+            At::Packed(prepared) => prepared.model(),
             At::Model(prepared) => prepared.model(),
         }
     }
 
     fn all_reflexive(&self) -> bool {
         match self {
-            At::Packed { state, .. } => state.all_reflexive(),
+            At::Packed(prepared) => prepared.state().all_reflexive(),
             At::Model(prepared) => all_reflexive(prepared.model()),
         }
     }
@@ -331,7 +303,7 @@ impl At<'_> {
     /// small).
     fn strictly_applicable(&self, action: &EventModel) -> Result<bool, SearchError> {
         Ok(match self {
-            At::Packed { prepared, .. } => prepared.strictly_applicable(action)?,
+            At::Packed(prepared) => prepared.strictly_applicable(action)?,
             At::Model(prepared) => prepared.strictly_applicable(action)?,
         })
     }
@@ -531,14 +503,11 @@ impl<'t> StateSpace<'t> {
     ) -> Result<(), SearchError> {
         out.clear();
         let at = match self.table.get(id) {
-            StoredRef::Packed(packed) => At::Packed {
-                prepared: packed
+            StoredRef::Packed(packed) => At::Packed(
+                packed
                     .prepare(&self.task.vocab)
                     .expect("states are packed over the task's vocabulary"),
-                state: packed,
-                vocab: &self.task.vocab,
-                model: OnceCell::new(),
-            },
+            ),
             StoredRef::General(canonical) => At::Model(canonical.model().prepare()),
         };
         // Where every relation is reflexive, knowledge is factive and never vacuous, so the
@@ -570,9 +539,7 @@ impl<'t> StateSpace<'t> {
         }
         let config = self.task.update;
         let done = match at {
-            At::Packed { prepared, .. } => {
-                prepared.packed_update(compiled, config, split, cache)?
-            }
+            At::Packed(prepared) => prepared.packed_update(compiled, config, split, cache)?,
             At::Model(prepared) => prepared.packed_update(compiled, config, split, cache)?,
         };
         match done {

@@ -97,14 +97,33 @@ impl StateTable {
         (self.push(hash, place), true)
     }
 
-    /// The id of `model`'s canonical state (packed if it fits), adding it if new.
+    /// The id of `model`'s canonical state, adding it if new.
     pub(super) fn intern_model(&mut self, model: &KripkeModel) -> (usize, bool) {
-        let canonical = model.canonical();
-        match PackedState::from_canonical(&canonical) {
-            Some(packed) => self.intern_packed(packed.as_packed_ref()),
-            None => self.intern_canonical(canonical),
+        match canonical_form(model) {
+            CanonicalForm::Packed(packed) => self.intern_packed(packed.as_packed_ref()),
+            CanonicalForm::General(canonical) => self.intern_canonical(canonical),
         }
     }
+}
+
+/// The form a state is kept in: its canonical form packed when it has at most
+/// [`PACKED_MAX_WORLDS`](del_core::PACKED_MAX_WORLDS) worlds, else the canonical model. This
+/// is the one place that decides, so equal states are always kept alike.
+pub(super) fn canonical_form(model: &KripkeModel) -> CanonicalForm {
+    let canonical = model.canonical();
+    match PackedState::from_canonical(&canonical) {
+        Some(packed) => CanonicalForm::Packed(packed),
+        None => CanonicalForm::General(canonical),
+    }
+}
+
+/// A state in the form the table keeps it in (see [`canonical_form`]).
+// Made and consumed at once, one at a time: boxing the larger variant would only add an
+// allocation.
+#[allow(clippy::large_enum_variant)]
+pub(super) enum CanonicalForm {
+    Packed(PackedState),
+    General(CanonicalState),
 }
 
 /// The state at `place` of these arrays (a free function, so that the table's index can be
