@@ -11,11 +11,15 @@
 //! printed, with the fast evaluator and the BFS timed again here (the median of several runs)
 //! so that every number comes from the same process and machine state.
 
+// The three-world fixture of del-mu's grid tests (a bench cannot depend on a test module
+// otherwise).
+#[path = "../../del-mu/tests/common/mod.rs"]
+mod common;
+
 use criterion::Criterion;
-use del_core::{Formula, KripkeModel, ModelBuilder, Vocabulary};
+use del_core::{Formula, KripkeModel};
 use del_mu::{parse, reference, Config, Domain, Evaluator, GridLayer, MuFormula};
 use std::hint::black_box;
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 const WIDTH: usize = 310;
@@ -109,24 +113,6 @@ fn warehouse_floor() -> Floor {
         free,
         bay,
     }
-}
-
-/// Three worlds: the carrier knows bay t2 open in w0, and cannot tell w1 from w2.
-fn model() -> (KripkeModel, Formula) {
-    let mut v = Vocabulary::new();
-    let carrier = v.add_agent("carrier").unwrap();
-    let open = v.add_atom("open", &["t2"]).unwrap();
-    let mut b = ModelBuilder::new(Arc::new(v));
-    let w0 = b.add_world([open]);
-    let w1 = b.add_world([open]);
-    let w2 = b.add_world([]);
-    b.add_class(carrier, &[w0]);
-    b.add_class(carrier, &[w1, w2]);
-    b.designate(w0);
-    (
-        b.build().unwrap(),
-        Formula::knows(carrier, Formula::atom(open)),
-    )
 }
 
 fn domain<'m>(floor: &Floor, model: &'m KripkeModel, kopen: &Formula) -> Domain<'m> {
@@ -223,7 +209,7 @@ fn paired_timings(
 }
 
 fn main() {
-    let (model, kopen) = model();
+    let (model, kopen) = common::carrier_worlds(&[0]);
     let lifted: Vec<bool> = {
         let ext = model.extension(&kopen).unwrap();
         model.worlds().map(|w| ext.contains(w)).collect()
