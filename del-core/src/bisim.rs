@@ -2,6 +2,7 @@
 //! quotient, and a canonical form with a hash, so that equal epistemic states are recognised
 //! whatever the order or multiplicity of their worlds.
 
+use crate::distributed::DistributedGroups;
 use crate::ids::WorldId;
 use crate::model::{KripkeModel, Relation, Valuations};
 use crate::sets::WorldSet;
@@ -43,6 +44,26 @@ impl Partition {
 /// at most the number of classes and in practice the modal depth that tells worlds apart.
 #[must_use]
 pub fn maximal_bisimulation(model: &KripkeModel) -> Partition {
+    preserving_bisimulation(model, &DistributedGroups::new())
+}
+
+/// A bisimulation of `model` whose quotient also keeps the distributed knowledge of
+/// `groups` (with no group, the maximal bisimulation).
+///
+/// Bisimulation alone does not keep D_G (see [`DistributedGroups`]). Refinement here also
+/// puts, for each group, the classes its joint relation reaches into the signatures; and a
+/// quotient is only exact for D_G if whenever every member reaches a class from a world,
+/// some world of that class is reached by all of them together. Classes where that fails
+/// are split into single worlds (numbered in world order, so in those rare models the
+/// numbering is no longer independent of the order of the worlds) and refinement goes on,
+/// until every class is exact.
+///
+/// # Complexity
+///
+/// That of [`maximal_bisimulation`] with one more relation per group, times the number of
+/// splits (at most the number of worlds, in practice none or one).
+#[must_use]
+pub fn preserving_bisimulation(model: &KripkeModel, groups: &DistributedGroups) -> Partition {
     let n = model.num_worlds();
     let valuations = model.valuations();
     let mut order: Vec<u32> = (0..n as u32).collect();
@@ -55,7 +76,6 @@ pub fn maximal_bisimulation(model: &KripkeModel) -> Partition {
     let mut num_classes = number_runs(&order, &mut class_of, |a, b| {
         valuations.world(WorldId::new(a as usize)) == valuations.world(WorldId::new(b as usize))
     });
-
     // Worlds told apart by their valuations alone are never merged, and refinement keeps the
     // numbering of a partition it does not split: nothing is left to do.
     if num_classes == n {
@@ -64,49 +84,141 @@ pub fn maximal_bisimulation(model: &KripkeModel) -> Partition {
             num_classes,
         };
     }
-    let mut next_class = vec![0u32; n];
-    // A signature is the class, then per agent a length and at least one class in the usual
-    // serial case: sized so that the first round rarely reallocates.
-    let num_agents = model.vocab().num_agents();
-    let mut signatures: Vec<u32> = Vec::with_capacity(n * (1 + 2 * num_agents));
-    let mut starts: Vec<usize> = Vec::with_capacity(n + 1);
-    let mut scratch: Vec<u32> = Vec::with_capacity(n);
+    let mut refiner = Refiner::new(model, groups);
     loop {
-        signatures.clear();
-        starts.clear();
-        for w in 0..n {
-            starts.push(signatures.len());
-            signatures.push(class_of[w]);
-            for a in model.vocab().agents() {
-                scratch.clear();
-                scratch.extend(
-                    model
-                        .successors(a, WorldId::new(w))
-                        .iter()
-                        .map(|v| class_of[v.index()]),
-                );
-                scratch.sort_unstable();
-                scratch.dedup();
-                signatures.push(scratch.len() as u32);
-                signatures.extend_from_slice(&scratch);
-            }
-        }
-        starts.push(signatures.len());
-        let signature = |w: u32| &signatures[starts[w as usize]..starts[w as usize + 1]];
-        order.sort_by(|&a, &b| signature(a).cmp(signature(b)));
-        let count = number_runs(&order, &mut next_class, |a, b| signature(a) == signature(b));
-        // The signature starts with the old class, so the new partition refines the old one:
-        // an equal count means an equal partition, but the numbering may still have changed.
-        std::mem::swap(&mut class_of, &mut next_class);
-        if count == num_classes {
+        num_classes = refiner.refine(&mut class_of, &mut order, num_classes);
+        let Some(inexact) = inexact_classes(model, groups, &class_of, num_classes) else {
             break;
-        }
-        num_classes = count;
+        };
+        order.sort_by_key(|&w| (class_of[w as usize], w));
+        let old = class_of.clone();
+        num_classes = number_runs(&order, &mut class_of, |a, b| {
+            let class = old[a as usize];
+            class == old[b as usize] && !inexact[class as usize]
+        });
     }
     Partition {
         class_of,
         num_classes,
     }
+}
+
+/// The buffers of signature refinement.
+struct Refiner<'m> {
+    model: &'m KripkeModel,
+    groups: &'m DistributedGroups,
+    next_class: Vec<u32>,
+    signatures: Vec<u32>,
+    starts: Vec<usize>,
+    scratch: Vec<u32>,
+}
+
+impl<'m> Refiner<'m> {
+    fn new(model: &'m KripkeModel, groups: &'m DistributedGroups) -> Self {
+        let n = model.num_worlds();
+        // A signature is the class, then per relation a length and at least one class in
+        // the usual serial case: sized so that the first round rarely reallocates.
+        let relations = model.vocab().num_agents() + groups.iter().len();
+        Self {
+            model,
+            groups,
+            next_class: vec![0u32; n],
+            signatures: Vec::with_capacity(n * (1 + 2 * relations)),
+            starts: Vec::with_capacity(n + 1),
+            scratch: Vec::with_capacity(n),
+        }
+    }
+
+    /// Refines `class_of` (with `num_classes` classes) until a round splits nothing, and
+    /// returns the number of classes.
+    fn refine(
+        &mut self,
+        class_of: &mut Vec<u32>,
+        order: &mut [u32],
+        mut num_classes: usize,
+    ) -> usize {
+        let model = self.model;
+        let n = model.num_worlds();
+        loop {
+            self.signatures.clear();
+            self.starts.clear();
+            for w in 0..n {
+                let w_id = WorldId::new(w);
+                self.starts.push(self.signatures.len());
+                self.signatures.push(class_of[w]);
+                for a in model.vocab().agents() {
+                    self.push_classes(class_of, model.successors(a, w_id));
+                }
+                for group in self.groups.iter() {
+                    self.push_classes(class_of, &model.joint_successors(group, w_id));
+                }
+            }
+            self.starts.push(self.signatures.len());
+            let (signatures, starts) = (&self.signatures, &self.starts);
+            let signature = |w: u32| &signatures[starts[w as usize]..starts[w as usize + 1]];
+            order.sort_by(|&a, &b| signature(a).cmp(signature(b)));
+            let count = number_runs(order, &mut self.next_class, |a, b| {
+                signature(a) == signature(b)
+            });
+            // The signature starts with the old class, so the new partition refines the old
+            // one: an equal count means an equal partition, but the numbering may still have
+            // changed.
+            std::mem::swap(class_of, &mut self.next_class);
+            if count == num_classes {
+                return count;
+            }
+            num_classes = count;
+        }
+    }
+
+    /// Appends the sorted, distinct classes of `targets`, after their number.
+    fn push_classes(&mut self, class_of: &[u32], targets: &[WorldId]) {
+        self.scratch.clear();
+        self.scratch
+            .extend(targets.iter().map(|v| class_of[v.index()]));
+        self.scratch.sort_unstable();
+        self.scratch.dedup();
+        self.signatures.push(self.scratch.len() as u32);
+        self.signatures.extend_from_slice(&self.scratch);
+    }
+}
+
+/// The classes (flags by class) that some world reaches through every member of a group but
+/// not through the group's joint relation, or `None` if there is none: the quotient by an
+/// exact partition has, for each group, the quotient of the joint relation as the
+/// intersection of the members' quotient relations.
+fn inexact_classes(
+    model: &KripkeModel,
+    groups: &DistributedGroups,
+    class_of: &[u32],
+    num_classes: usize,
+) -> Option<Vec<bool>> {
+    let mut inexact: Option<Vec<bool>> = None;
+    let classes = |targets: &[WorldId]| {
+        let mut out: Vec<u32> = targets.iter().map(|v| class_of[v.index()]).collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    };
+    for w in model.worlds() {
+        for group in groups.iter() {
+            let mut reached = classes(model.successors(group[0], w));
+            for &a in &group[1..] {
+                let other = classes(model.successors(a, w));
+                reached.retain(|c| other.binary_search(c).is_ok());
+            }
+            if reached.is_empty() {
+                continue;
+            }
+            let joint = classes(&model.joint_successors(group, w));
+            for c in reached {
+                if joint.binary_search(&c).is_err() {
+                    inexact.get_or_insert_with(|| vec![false; num_classes])[c as usize] = true;
+                }
+            }
+        }
+    }
+    inexact
 }
 
 /// Canonical forms store relations of at most this many edges in compressed rows, larger
@@ -160,7 +272,8 @@ fn number_runs(order: &[u32], class_of: &mut [u32], same: impl Fn(u32, u32) -> b
 /// submodel, with worlds in canonical order, and a hash of that form.
 ///
 /// Two states are equal exactly when their models are bisimilar (with the designated worlds
-/// of each related to designated worlds of the other).
+/// of each related to designated worlds of the other). Forms made by
+/// [`KripkeModel::canonical_preserving`] are finer: see there.
 #[derive(Clone, Debug)]
 pub struct CanonicalState {
     model: KripkeModel,
@@ -207,8 +320,10 @@ impl Hash for CanonicalState {
 
 impl KripkeModel {
     /// The bisimulation contraction of the submodel generated by the designated worlds: one
-    /// world per class of the maximal bisimulation, in canonical order. Truth of every formula
-    /// at every designated world is preserved.
+    /// world per class of the maximal bisimulation, in canonical order. Truth at every
+    /// designated world is preserved for every formula whose distributed knowledge is of
+    /// single agents only: D_G of a larger group is not invariant under bisimulation, and
+    /// [`contract_preserving`](Self::contract_preserving) keeps it.
     ///
     /// # Complexity
     ///
@@ -234,8 +349,45 @@ impl KripkeModel {
     /// ```
     #[must_use]
     pub fn contract(&self) -> KripkeModel {
+        self.contract_preserving(&DistributedGroups::new())
+    }
+
+    /// The contraction of the submodel generated by the designated worlds by
+    /// [`preserving_bisimulation`]: truth at every designated world is preserved for every
+    /// formula whose distributed knowledge is of the groups in `groups` (or of single agents).
+    ///
+    /// # Complexity
+    ///
+    /// That of [`preserving_bisimulation`] on the generated submodel, plus linear time for
+    /// the quotient.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use del_core::{DistributedGroups, Formula, Group, ModelBuilder, Vocabulary};
+    /// use std::sync::Arc;
+    ///
+    /// let v = Arc::new(Vocabulary::with_names(["a", "b"], ["p"]).unwrap());
+    /// let (a, b) = (v.agent("a").unwrap(), v.agent("b").unwrap());
+    /// let mut m = ModelBuilder::new(v);
+    /// let (w0, w1) = (m.add_world([]), m.add_world([]));
+    /// // At w1, a considers only w0 possible and b only w1: together, nothing.
+    /// for (agent, from, to) in [(a, w0, w0), (b, w0, w0), (a, w1, w0), (b, w1, w1)] {
+    ///     m.add_edge(agent, from, to);
+    /// }
+    /// m.designate(w1);
+    /// let m = m.build().unwrap();
+    /// let nothing = Formula::distributed(Group::All, Formula::False);
+    /// assert!(m.satisfies(&nothing).unwrap());
+    /// // w0 and w1 are bisimilar: plain contraction merges them and loses D_{a,b} ⊥.
+    /// assert!(!m.contract().satisfies(&nothing).unwrap());
+    /// let groups = DistributedGroups::of_formula(&nothing, 2);
+    /// assert!(m.contract_preserving(&groups).satisfies(&nothing).unwrap());
+    /// ```
+    #[must_use]
+    pub fn contract_preserving(&self, groups: &DistributedGroups) -> KripkeModel {
         let generated = self.generated();
-        let partition = maximal_bisimulation(&generated);
+        let partition = preserving_bisimulation(&generated, groups);
         generated.quotient(&partition)
     }
 
@@ -290,7 +442,19 @@ impl KripkeModel {
     /// The canonical form of this state (see [`CanonicalState`]).
     #[must_use]
     pub fn canonical(&self) -> CanonicalState {
-        let mut model = self.contract();
+        self.canonical_preserving(&DistributedGroups::new())
+    }
+
+    /// The canonical form of this state contracted by
+    /// [`contract_preserving`](Self::contract_preserving), which keeps the distributed
+    /// knowledge of `groups`.
+    ///
+    /// Equal forms still mean states that agree on every formula of those groups; but where
+    /// the contraction had to keep bisimilar worlds apart, the form may depend on the order
+    /// of the worlds, and two such states that agree on everything may get different forms.
+    #[must_use]
+    pub fn canonical_preserving(&self, groups: &DistributedGroups) -> CanonicalState {
+        let mut model = self.contract_preserving(groups);
         // Equal relations must compare and hash equal whatever representation the operations
         // that built them chose.
         model.relations = std::mem::take(&mut model.relations)

@@ -43,6 +43,7 @@
 pub mod action_type;
 pub mod bisim;
 mod check;
+mod distributed;
 mod dot;
 pub mod error;
 mod event;
@@ -62,7 +63,8 @@ mod vocab;
 mod wellformed;
 
 pub use action_type::{ActionKind, ActionType, Observer, ObserverRule, Visibility};
-pub use bisim::{maximal_bisimulation, CanonicalState, Partition};
+pub use bisim::{maximal_bisimulation, preserving_bisimulation, CanonicalState, Partition};
+pub use distributed::DistributedGroups;
 pub use error::{
     CheckError, CheckErrorKind, EventError, EventErrorKind, ModelError, ModelErrorKind, ParseError,
     ParseErrorKind, VocabError, VocabErrorKind,

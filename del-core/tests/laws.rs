@@ -1,13 +1,16 @@
 //! Property tests of the laws of the logic on random models (up to 30 worlds, 3 agents):
 //! the bitset evaluator agrees with the naive reference (oracle), contraction preserves
-//! truth, [!⊤] is the identity up to bisimulation, public and semi-private updates keep S5
+//! truth (and with distributed knowledge, contraction that keeps it), [!⊤] is the identity up to bisimulation, public and semi-private updates keep S5
 //! models S5, D_{a} = K_a, and C_G → E_G → K_a for a ∈ G.
 
 mod common;
 
 use common::*;
 use del_core::action_type::public_announcement;
-use del_core::{reference, ActionKind, EventModel, Formula, Group, Guard};
+use del_core::{
+    maximal_bisimulation, preserving_bisimulation, reference, ActionKind, AgentId,
+    DistributedGroups, EventModel, Formula, Group, Guard, WorldId,
+};
 use proptest::prelude::*;
 use std::sync::Arc;
 
@@ -49,14 +52,71 @@ proptest! {
     }
 
     #[test]
-    fn contraction_preserves_truth(m in arb_model(30), f in arb_formula()) {
+    fn contraction_preserves_truth(
+        m in prop_oneof![arb_model(30), arb_model_varying(1, 30, 1)],
+        f in arb_formula(),
+    ) {
         let contracted = m.contract();
         prop_assert!(contracted.num_worlds() <= m.generated_submodel().num_worlds());
-        prop_assert_eq!(m.satisfies(&f).unwrap(), contracted.satisfies(&f).unwrap());
+        // Bisimulation keeps every formula but distributed knowledge of larger groups.
+        if DistributedGroups::of_formula(&f, AGENTS).is_empty() {
+            prop_assert_eq!(m.satisfies(&f).unwrap(), contracted.satisfies(&f).unwrap());
+        }
         prop_assert!(contracted.is_bisimilar(&m));
         // Contraction is idempotent and canonical.
         prop_assert_eq!(contracted.contract().num_worlds(), contracted.num_worlds());
         prop_assert_eq!(contracted.canonical(), m.canonical());
+    }
+
+    #[test]
+    fn contraction_preserving_distributed_knowledge_preserves_truth(
+        m in prop_oneof![arb_model(30), arb_model_varying(1, 30, 1)],
+        f in arb_formula(),
+    ) {
+        let groups = DistributedGroups::of_formula(&f, AGENTS);
+        let contracted = m.contract_preserving(&groups);
+        prop_assert_eq!(m.satisfies(&f).unwrap(), contracted.satisfies(&f).unwrap());
+        // Every world that matters, not only the designated ones: the contraction relates
+        // each world of the generated submodel to its class.
+        let generated = m.generated_submodel();
+        let partition = preserving_bisimulation(&generated, &groups);
+        let plain = maximal_bisimulation(&generated);
+        let in_generated = generated.extension(&f).unwrap();
+        let in_quotient = contracted.extension(&f).unwrap();
+        for w in generated.worlds() {
+            prop_assert_eq!(in_generated.contains(w), in_quotient.contains(WorldId::new(partition.class_of(w))));
+            // The partition refines the maximal bisimulation.
+            for v in generated.worlds() {
+                if partition.class_of(w) == partition.class_of(v) {
+                    prop_assert_eq!(plain.class_of(w), plain.class_of(v));
+                }
+            }
+        }
+        // Exact for every group: the joint successors of a class in the quotient are the
+        // classes of the joint successors of its members.
+        let mut all = DistributedGroups::new();
+        for g in [&[0, 1][..], &[0, 2], &[1, 2], &[0, 1, 2]] {
+            all.add_group(&g.iter().map(|&a| AgentId::new(a)).collect::<Vec<_>>());
+        }
+        let partition = preserving_bisimulation(&generated, &all);
+        let quotient = m.contract_preserving(&all);
+        for w in generated.worlds() {
+            for g in all.iter() {
+                let mut expected: Vec<usize> = generated
+                    .joint_successors(g, w)
+                    .iter()
+                    .map(|&v| partition.class_of(v))
+                    .collect();
+                expected.sort_unstable();
+                expected.dedup();
+                let class = WorldId::new(partition.class_of(w));
+                let found: Vec<usize> =
+                    quotient.joint_successors(g, class).iter().map(|v| v.index()).collect();
+                prop_assert_eq!(found, expected);
+            }
+        }
+        // With no group it is plain contraction.
+        prop_assert_eq!(m.canonical_preserving(&DistributedGroups::new()), m.canonical());
     }
 
     #[test]

@@ -6,8 +6,8 @@ mod common;
 
 use common::*;
 use del_core::{
-    ModelErrorKind, ObservabilitySemantics, PackedAction, PackedCache, PackedState, PackedUpdate,
-    UpdateConfig, Vocabulary, PACKED_MAX_WORLDS,
+    DistributedGroups, ModelErrorKind, ObservabilitySemantics, PackedAction, PackedCache,
+    PackedState, PackedUpdate, UpdateConfig, Vocabulary, PACKED_MAX_WORLDS,
 };
 use proptest::prelude::*;
 use std::sync::Arc;
@@ -122,18 +122,28 @@ proptest! {
     }
 
     #[test]
-    fn evaluation_on_packed_words_agrees_with_the_model(m in arb_model(30), f in arb_formula()) {
+    fn evaluation_on_packed_words_agrees_with_the_model(
+        m in prop_oneof![arb_model(30), arb_model_varying(1, 30, 1)],
+        f in arb_formula(),
+    ) {
         let packed = PackedState::of_model(&m).unwrap();
         let mut cache = PackedCache::new();
-        prop_assert_eq!(
-            packed.as_packed_ref().satisfies(m.vocab(), &f, &mut cache).unwrap(),
-            m.satisfies(&f).unwrap()
-        );
-        let strictly = m.designated().is_subset(&m.strict_extension(&f).unwrap());
-        prop_assert_eq!(
-            packed.as_packed_ref().strictly_satisfies(m.vocab(), &f, &mut cache).unwrap(),
-            strictly
-        );
+        let on_words = packed.as_packed_ref().satisfies(m.vocab(), &f, &mut cache).unwrap();
+        let strictly_on_words =
+            packed.as_packed_ref().strictly_satisfies(m.vocab(), &f, &mut cache).unwrap();
+        // On words, exactly as on the canonical model the words are.
+        let canonical = packed.to_model(m.vocab()).unwrap();
+        prop_assert_eq!(on_words, canonical.satisfies(&f).unwrap());
+        let strictly = |model: &del_core::KripkeModel| {
+            model.designated().is_subset(&model.strict_extension(&f).unwrap())
+        };
+        prop_assert_eq!(strictly_on_words, strictly(&canonical));
+        // And as on the model itself, for formulas that bisimulation preserves (distributed
+        // knowledge of a larger group is not one).
+        if DistributedGroups::of_formula(&f, AGENTS).is_empty() {
+            prop_assert_eq!(on_words, m.satisfies(&f).unwrap());
+            prop_assert_eq!(strictly_on_words, strictly(&m));
+        }
     }
 }
 

@@ -27,9 +27,19 @@ pub fn arb_model(max_worlds: usize) -> impl Strategy<Value = KripkeModel> {
 
 /// A random model with between `min` and `max` worlds.
 pub fn arb_model_between(min: usize, max: usize) -> impl Strategy<Value = KripkeModel> {
-    (min..=max).prop_flat_map(|n| {
+    arb_model_varying(min, max, ATOMS)
+}
+
+/// A random model with between `min` and `max` worlds in which only the first `atoms` atoms
+/// vary (the others are false everywhere): with few, bisimilar worlds are common.
+pub fn arb_model_varying(
+    min: usize,
+    max: usize,
+    atoms: usize,
+) -> impl Strategy<Value = KripkeModel> {
+    (min..=max).prop_flat_map(move |n| {
         (
-            prop::collection::vec(prop::collection::vec(any::<bool>(), ATOMS), n),
+            prop::collection::vec(prop::collection::vec(any::<bool>(), atoms), n),
             prop::collection::vec(prop::collection::vec((0..n, 0..n), 0..3 * n), AGENTS),
             prop::collection::vec(any::<bool>(), n),
         )
@@ -148,7 +158,11 @@ pub fn build(
 ) -> KripkeModel {
     let mut b = ModelBuilder::new(vocab());
     for val in vals {
-        b.add_world((0..ATOMS).filter(|&p| val[p]).map(AtomId::new));
+        b.add_world(
+            (0..ATOMS)
+                .filter(|&p| val.get(p) == Some(&true))
+                .map(AtomId::new),
+        );
     }
     edges(&mut b);
     let mut any = false;

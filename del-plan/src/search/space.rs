@@ -6,9 +6,9 @@ use super::table::{canonical_form, CanonicalForm, StateTable, StoredRef};
 use super::{PlannerConfig, SearchError, Semantics, Stats, StopReason};
 use crate::ground_task::GroundTask;
 use del_core::{
-    AgentId, CanonicalState, CheckError, EventId, EventModel, Formula, KripkeModel, PackedAction,
-    PackedCache, PackedRef, PackedUpdate, PreparedModel, PreparedPacked, UpdateConfig, WorldId,
-    WorldSet,
+    AgentId, CanonicalState, CheckError, DistributedGroups, EventId, EventModel, Formula,
+    KripkeModel, PackedAction, PackedCache, PackedRef, PackedUpdate, PreparedModel, PreparedPacked,
+    UpdateConfig, WorldId, WorldSet,
 };
 use std::borrow::Cow;
 use std::sync::Arc;
@@ -250,8 +250,8 @@ impl Expansion {
         self.results.len() - 1
     }
 
-    fn push_model(&mut self, model: &KripkeModel) -> usize {
-        match canonical_form(model) {
+    fn push_model(&mut self, model: &KripkeModel, keep: &DistributedGroups) -> usize {
+        match canonical_form(model, keep) {
             CanonicalForm::Packed(packed) => self.push_packed(packed.as_packed_ref()),
             CanonicalForm::General(canonical) => {
                 self.general.push(canonical);
@@ -331,15 +331,17 @@ impl<'t> StateSpace<'t> {
     /// A state space whose state 0 is the task's initial state.
     #[must_use]
     pub fn new(task: &'t GroundTask, config: PlannerConfig) -> Self {
+        let actions = simplified_actions(task);
+        let mut keep = DistributedGroups::of_formula(&task.goal, task.vocab.num_agents());
+        for action in &actions {
+            keep.add_action(action);
+        }
         let mut space = Self {
             task,
             config,
             started: Instant::now(),
-            table: StateTable::default(),
-            actions: simplified_actions(task)
-                .into_iter()
-                .map(PackedAction::new)
-                .collect(),
+            table: StateTable::new(keep),
+            actions: actions.into_iter().map(PackedAction::new).collect(),
             cache: PackedCache::new(),
             expansion: Expansion::default(),
             stats: Stats::default(),
@@ -539,6 +541,9 @@ impl<'t> StateSpace<'t> {
         }
         let config = self.task.update;
         let done = match at {
+            // Packed updates contract by plain bisimulation, which loses distributed
+            // knowledge: a task that uses it takes the general update.
+            _ if !self.table.keeps().is_empty() => PackedUpdate::TooLarge,
             At::Packed(prepared) => prepared.packed_update(compiled, config, split, cache)?,
             At::Model(prepared) => prepared.packed_update(compiled, config, split, cache)?,
         };
@@ -563,7 +568,7 @@ impl<'t> StateSpace<'t> {
                 else {
                     return Ok(());
                 };
-                let whole = out.push_model(&update.model);
+                let whole = out.push_model(&update.model, self.table.keeps());
                 let first = out.outcomes.len();
                 if split {
                     let split_up = update.outcomes();
@@ -571,7 +576,7 @@ impl<'t> StateSpace<'t> {
                         out.outcomes.push((only.event, whole));
                     } else {
                         for outcome in &split_up {
-                            let result = out.push_model(&outcome.model);
+                            let result = out.push_model(&outcome.model, self.table.keeps());
                             out.outcomes.push((outcome.event, result));
                         }
                     }

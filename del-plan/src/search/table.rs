@@ -5,7 +5,7 @@
 //! arena, and one comparison of contiguous words: no pointer to chase per state, and no
 //! allocation per new state.
 
-use del_core::{CanonicalState, KripkeModel, PackedRef, PackedState};
+use del_core::{CanonicalState, DistributedGroups, KripkeModel, PackedRef, PackedState};
 use hashbrown::HashTable;
 
 /// Where a state is: a packed state starts at `arena[offset]` (its header says how long it
@@ -25,6 +25,9 @@ pub(super) enum StoredRef<'a> {
 /// The distinct states met, numbered in the order they were met.
 #[derive(Debug, Default)]
 pub(super) struct StateTable {
+    /// The groups whose distributed knowledge the task's formulas use (see
+    /// [`canonical_form`]).
+    keep: DistributedGroups,
     /// The place of each state.
     places: Vec<Place>,
     /// Packed states, one after the other.
@@ -38,6 +41,20 @@ pub(super) struct StateTable {
 }
 
 impl StateTable {
+    /// An empty table of states contracted so as to keep the distributed knowledge of
+    /// `keep`.
+    pub(super) fn new(keep: DistributedGroups) -> Self {
+        Self {
+            keep,
+            ..Self::default()
+        }
+    }
+
+    /// The groups whose distributed knowledge the states keep.
+    pub(super) fn keeps(&self) -> &DistributedGroups {
+        &self.keep
+    }
+
     /// The number of states.
     pub(super) fn len(&self) -> usize {
         self.places.len()
@@ -99,7 +116,7 @@ impl StateTable {
 
     /// The id of `model`'s canonical state, adding it if new.
     pub(super) fn intern_model(&mut self, model: &KripkeModel) -> (usize, bool) {
-        match canonical_form(model) {
+        match canonical_form(model, &self.keep) {
             CanonicalForm::Packed(packed) => self.intern_packed(packed.as_packed_ref()),
             CanonicalForm::General(canonical) => self.intern_canonical(canonical),
         }
@@ -109,7 +126,15 @@ impl StateTable {
 /// The form a state is kept in: its canonical form packed when it has at most
 /// [`PACKED_MAX_WORLDS`](del_core::PACKED_MAX_WORLDS) worlds, else the canonical model. This
 /// is the one place that decides, so equal states are always kept alike.
-pub(super) fn canonical_form(model: &KripkeModel) -> CanonicalForm {
+///
+/// A task whose formulas use distributed knowledge of groups (`keep` not empty) keeps every
+/// state as a model contracted so as to keep it
+/// ([`KripkeModel::canonical_preserving`]): packed states and their updates are contracted
+/// by plain bisimulation, which loses D_G.
+pub(super) fn canonical_form(model: &KripkeModel, keep: &DistributedGroups) -> CanonicalForm {
+    if !keep.is_empty() {
+        return CanonicalForm::General(model.canonical_preserving(keep));
+    }
     let canonical = model.canonical();
     match PackedState::from_canonical(&canonical) {
         Some(packed) => CanonicalForm::Packed(packed),
