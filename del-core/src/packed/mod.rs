@@ -14,7 +14,10 @@
 //! computes the same partition, the same class numbering and the same quotient as
 //! [`KripkeModel::canonical`] (the property tests in `tests/packed.rs` check it against the
 //! general path on random models and actions), so two states are equal packed exactly when
-//! they are bisimilar.
+//! they are bisimilar. Like plain contraction, it keeps the truth of every formula except
+//! distributed knowledge of groups of two or more agents, which bisimulation does not keep
+//! (see [`crate::DistributedGroups`]); a planner whose task uses that keeps such states as
+//! models contracted by [`crate::preserving_bisimulation`] instead.
 
 mod action;
 mod contraction;

@@ -309,7 +309,8 @@ pub struct PackedState {
 
 impl PackedState {
     /// The canonical form of `model`, packed, or `None` if its contraction has more than
-    /// [`PACKED_MAX_WORLDS`] worlds.
+    /// [`PACKED_MAX_WORLDS`] worlds. It is contracted by plain bisimulation, so distributed
+    /// knowledge of groups may differ from `model`'s (see [`crate::DistributedGroups`]).
     #[must_use]
     pub fn of_model(model: &KripkeModel) -> Option<Self> {
         Self::from_canonical(&model.canonical())
