@@ -4,7 +4,8 @@
 
 use del_core::action_type::{ActionKind, ActionType, Observer, ObserverRule, Visibility};
 use del_core::{
-    AgentId, AtomId, Event, EventModel, Formula, KripkeModel, ModelBuilder, Vocabulary, WorldId,
+    AgentId, AtomId, Event, EventModel, Formula, Group, KripkeModel, ModelBuilder, Vocabulary,
+    WorldId,
 };
 use del_plan::ground_task::GroundTask;
 use del_plan::search::{
@@ -29,7 +30,7 @@ fn atom(k: usize) -> Formula {
     Formula::atom(AtomId::new(k))
 }
 
-/// Small formulas: literals, and knowledge of literals.
+/// Small formulas: literals, and knowledge (individual or distributed) of literals.
 fn arb_formula() -> impl Strategy<Value = Formula> {
     let literal =
         (0..ATOMS, any::<bool>())
@@ -37,6 +38,7 @@ fn arb_formula() -> impl Strategy<Value = Formula> {
     prop_oneof![
         3 => literal.clone(),
         2 => (0..AGENTS, literal.clone()).prop_map(|(a, l)| Formula::knows(AgentId::new(a), l)),
+        1 => literal.clone().prop_map(|l| Formula::distributed(Group::All, l)),
         1 => (literal.clone(), literal).prop_map(|(x, y)| Formula::and([x, y])),
         3 => Just(Formula::True),
     ]
@@ -185,6 +187,7 @@ fn arb_task() -> impl Strategy<Value = GroundTask> {
                     for a in 0..AGENTS {
                         candidates.push(Formula::knows(AgentId::new(a), literal.clone()));
                     }
+                    candidates.push(Formula::distributed(Group::All, literal.clone()));
                 }
             }
             let shift = pick % candidates.len();
