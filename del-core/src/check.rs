@@ -177,14 +177,15 @@ impl KripkeModel {
             }
             Formula::Knows(a, f) => self.box_of(*a, &self.eval(f)),
             Formula::KnowsWhether(a, f) => {
+                // Kw_a φ = K_a φ ∨ K_a ¬φ: two boxes, each linear in |W| for a relation
+                // stored by classes (a state of 1 024 worlds in one class costs 2 048 steps,
+                // not a million).
                 let s = self.eval(f);
-                WorldSet::from_ids(
-                    n,
-                    self.worlds().filter(|&w| {
-                        let succ = self.successors(*a, w);
-                        succ.iter().all(|&v| s.contains(v)) || succ.iter().all(|&v| !s.contains(v))
-                    }),
-                )
+                let mut outside = s.clone();
+                outside.complement();
+                let mut known = self.box_of(*a, &s);
+                known.union_with(&self.box_of(*a, &outside));
+                known
             }
             Formula::Everybody(g, f) => {
                 let s = self.eval(f);
