@@ -6,6 +6,7 @@ use crate::distributed::DistributedGroups;
 use crate::ids::WorldId;
 use crate::model::{KripkeModel, Relation, Valuations};
 use crate::sets::WorldSet;
+use crate::union_find::UnionFind;
 use rustc_hash::FxHasher;
 use std::hash::{Hash, Hasher};
 
@@ -229,26 +230,15 @@ const CANONICAL_ROWS_UP_TO: usize = 1 << 16;
 /// partition block in the quotient: blocks that contain members of one original class are
 /// joined (union-find), and the components numbered.
 fn joined_classes(classes: &[u32], partition: &Partition) -> Vec<u32> {
-    let k = partition.num_classes();
-    let mut parent: Vec<u32> = (0..k as u32).collect();
-    fn find(parent: &mut [u32], mut x: u32) -> u32 {
-        while parent[x as usize] != x {
-            parent[x as usize] = parent[parent[x as usize] as usize];
-            x = parent[x as usize];
-        }
-        x
-    }
+    let mut blocks = UnionFind::new(partition.num_classes());
     // The first block met in each original class stands for the class.
     let mut first_block = rustc_hash::FxHashMap::default();
     for (w, &c) in classes.iter().enumerate() {
         let block = partition.class_of(WorldId::new(w)) as u32;
         let anchor = *first_block.entry(c).or_insert(block);
-        let (x, y) = (find(&mut parent, anchor), find(&mut parent, block));
-        if x != y {
-            parent[x.max(y) as usize] = x.min(y);
-        }
+        blocks.union(anchor, block);
     }
-    (0..k as u32).map(|b| find(&mut parent, b)).collect()
+    blocks.representatives()
 }
 
 /// Numbers the runs of equal neighbours in `order` 0, 1, … into `class_of`; returns the

@@ -10,6 +10,7 @@ use crate::formula::{Formula, Group};
 use crate::ids::{AgentId, WorldId};
 use crate::model::KripkeModel;
 use crate::sets::WorldSet;
+use crate::union_find::UnionFind;
 use crate::update;
 use crate::wellformed::check_formula;
 use smallvec::SmallVec;
@@ -273,11 +274,53 @@ impl KripkeModel {
     /// The worlds from which every path of one or more steps through the members' relations
     /// stays inside `s`: the complement of the worlds that reach a world outside `s`.
     pub(crate) fn common_box(&self, group: &[AgentId], s: &WorldSet) -> WorldSet {
+        if let Some(component) = self.class_components(group) {
+            // Relations stored by classes are equivalences, so the worlds reachable in one
+            // or more steps are exactly the component of the union of the members' classes.
+            let mut leaks = vec![false; self.num_worlds()];
+            for (w, &c) in component.iter().enumerate() {
+                leaks[c as usize] |= !s.contains(WorldId::new(w));
+            }
+            return WorldSet::from_fn(self.num_worlds(), |w| !leaks[component[w.index()] as usize]);
+        }
         let mut outside = s.clone();
         outside.complement();
         let mut reaches_outside = self.backward_closure(group, &mut outside);
         reaches_outside.complement();
         reaches_outside
+    }
+
+    /// When every member's relation is stored by classes (and there is a member), each
+    /// world's component in the union of those equivalences, named by its least world.
+    ///
+    /// # Complexity
+    ///
+    /// O(|G| · |W| · α(|W|)), where the edges would be O(Σ_a Σ_classes |class|²).
+    fn class_components(&self, group: &[AgentId]) -> Option<Vec<u32>> {
+        if group.is_empty() {
+            return None;
+        }
+        let partitions: SmallVec<[&[u32]; 4]> = group
+            .iter()
+            .map(|&a| self.relation(a).classes())
+            .collect::<Option<_>>()?;
+        let mut components = UnionFind::new(self.num_worlds());
+        let mut first = Vec::new();
+        for classes in partitions {
+            // Each world joins the first world of its class.
+            first.clear();
+            for (w, &c) in classes.iter().enumerate() {
+                let c = c as usize;
+                if c >= first.len() {
+                    first.resize(c + 1, u32::MAX);
+                }
+                if first[c] == u32::MAX {
+                    first[c] = w as u32;
+                }
+                components.union(first[c], w as u32);
+            }
+        }
+        Some(components.representatives())
     }
 
     /// The worlds that reach a world of `targets` in one or more steps of the members'
@@ -324,5 +367,40 @@ impl KripkeModel {
             }
         }
         result
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Formula, Group, ModelBuilder, Vocabulary, WorldId};
+    use std::sync::Arc;
+
+    /// Past one word, with every relation stored by classes: a's classes are the two halves
+    /// of 100 worlds, b's join world 49 to world 50, and p fails only at world 99.
+    #[test]
+    fn common_knowledge_over_classes_follows_every_member() {
+        let v = Arc::new(Vocabulary::with_names(["a", "b"], ["p"]).unwrap());
+        let (a, b) = (v.agent("a").unwrap(), v.agent("b").unwrap());
+        let p = v.atom("p", &[]).unwrap();
+        let mut m = ModelBuilder::new(v);
+        for w in 0..100 {
+            m.add_world(if w == 99 { vec![] } else { vec![p] });
+        }
+        let halves: Vec<u32> = (0..100).map(|w| u32::from(w >= 50)).collect();
+        let bridge: Vec<u32> = (0..100).map(|w| if w == 50 { 49 } else { w }).collect();
+        m.set_partition(a, &halves);
+        m.set_partition(b, &bridge);
+        m.designate(WorldId::new(0));
+        let m = m.build().unwrap();
+        assert!(m.relation(a).classes().is_some() && m.relation(b).classes().is_some());
+        let common = |g: Group| m.extension(&Formula::common(g, Formula::atom(p))).unwrap();
+        // Through b's bridge, world 0 reaches world 99: p is not common knowledge there.
+        let both = common(Group::All);
+        assert!(!both.contains(WorldId::new(0)));
+        assert_eq!(both.len(), 0);
+        // a alone never leaves the first half.
+        let only_a = common(Group::of([a]));
+        assert!(only_a.contains(WorldId::new(0)) && only_a.contains(WorldId::new(49)));
+        assert!(!only_a.contains(WorldId::new(50)));
     }
 }

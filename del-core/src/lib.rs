@@ -58,6 +58,7 @@ pub mod reference;
 mod sets;
 mod small;
 pub mod table;
+mod union_find;
 mod update;
 mod vocab;
 mod wellformed;

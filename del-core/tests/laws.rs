@@ -173,6 +173,16 @@ proptest! {
     }
 
     #[test]
+    fn relations_stored_by_classes_evaluate_as_their_edges(
+        (by_classes, by_edges) in prop_oneof![arb_s5_pair(40, 1), arb_s5_pair(100, 3)],
+        f in arb_formula(),
+    ) {
+        // Every agent's relation of `by_classes` is stored by classes, so the evaluators'
+        // shortcuts for them (boxes, whether, common knowledge by components) all run.
+        prop_assert_eq!(by_classes.extension(&f).unwrap(), by_edges.extension(&f).unwrap());
+    }
+
+    #[test]
     fn contraction_of_class_stored_relations_equals_the_plain_one(
         (by_classes, by_edges) in arb_s5_pair(40, 1),
     ) {
