@@ -225,14 +225,7 @@ impl KripkeModel {
     /// {w : R_a(w) ⊆ s}.
     pub(crate) fn box_of(&self, a: AgentId, s: &WorldSet) -> WorldSet {
         if let Some(classes) = self.relation(a).classes() {
-            // A relation stored by classes: a class is inside `s` or not as a whole, so one
-            // pass finds the classes with a member outside, and K_a holds at the others.
-            let num_classes = classes.iter().max().map_or(0, |&c| c as usize + 1);
-            let mut leaks = vec![false; num_classes];
-            for (w, &c) in classes.iter().enumerate() {
-                leaks[c as usize] |= !s.contains(WorldId::new(w));
-            }
-            return WorldSet::from_fn(self.num_worlds(), |w| !leaks[classes[w.index()] as usize]);
+            return inside_classes(classes, s);
         }
         WorldSet::from_fn(self.num_worlds(), |w| {
             self.successors(a, w).iter().all(|&v| s.contains(v))
@@ -261,6 +254,9 @@ impl KripkeModel {
 
     /// {w : ⋂_{a∈G} R_a(w) ⊆ s}.
     pub(crate) fn distributed_box(&self, group: &[AgentId], s: &WorldSet) -> WorldSet {
+        if let Some(joint) = self.joint_classes(group) {
+            return inside_classes(&joint, s);
+        }
         WorldSet::from_ids(
             self.num_worlds(),
             self.worlds().filter(|&w| {
@@ -277,17 +273,39 @@ impl KripkeModel {
         if let Some(component) = self.class_components(group) {
             // Relations stored by classes are equivalences, so the worlds reachable in one
             // or more steps are exactly the component of the union of the members' classes.
-            let mut leaks = vec![false; self.num_worlds()];
-            for (w, &c) in component.iter().enumerate() {
-                leaks[c as usize] |= !s.contains(WorldId::new(w));
-            }
-            return WorldSet::from_fn(self.num_worlds(), |w| !leaks[component[w.index()] as usize]);
+            return inside_classes(&component, s);
         }
         let mut outside = s.clone();
         outside.complement();
         let mut reaches_outside = self.backward_closure(group, &mut outside);
         reaches_outside.complement();
         reaches_outside
+    }
+
+    /// The members' relations, when every one is stored by classes (and there is a
+    /// member): their intersection is the equivalence whose classes are the tuples of the
+    /// members' classes, numbered here in order of first appearance.
+    ///
+    /// # Complexity
+    ///
+    /// O(|G| · |W|) expected.
+    fn joint_classes(&self, group: &[AgentId]) -> Option<Vec<u32>> {
+        if group.is_empty() {
+            return None;
+        }
+        let partitions: SmallVec<[&[u32]; 4]> = group
+            .iter()
+            .map(|&a| self.relation(a).classes())
+            .collect::<Option<_>>()?;
+        let mut numbers: rustc_hash::FxHashMap<SmallVec<[u32; 4]>, u32> = Default::default();
+        let joint = (0..self.num_worlds())
+            .map(|w| {
+                let tuple: SmallVec<[u32; 4]> = partitions.iter().map(|p| p[w]).collect();
+                let next = numbers.len() as u32;
+                *numbers.entry(tuple).or_insert(next)
+            })
+            .collect();
+        Some(joint)
     }
 
     /// When every member's relation is stored by classes (and there is a member), each
@@ -370,6 +388,16 @@ impl KripkeModel {
     }
 }
 
+/// {w : every world of w's class is in `s`}, for an equivalence given by each world's class
+/// (numbers below the number of worlds): one pass finds the classes with a member outside.
+fn inside_classes(class_of: &[u32], s: &WorldSet) -> WorldSet {
+    let mut leaks = vec![false; class_of.len()];
+    for (w, &c) in class_of.iter().enumerate() {
+        leaks[c as usize] |= !s.contains(WorldId::new(w));
+    }
+    WorldSet::from_fn(class_of.len(), |w| !leaks[class_of[w.index()] as usize])
+}
+
 #[cfg(test)]
 mod tests {
     use crate::{Formula, Group, ModelBuilder, Vocabulary, WorldId};
@@ -378,7 +406,7 @@ mod tests {
     /// Past one word, with every relation stored by classes: a's classes are the two halves
     /// of 100 worlds, b's join world 49 to world 50, and p fails only at world 99.
     #[test]
-    fn common_knowledge_over_classes_follows_every_member() {
+    fn common_and_distributed_knowledge_over_classes_follow_every_member() {
         let v = Arc::new(Vocabulary::with_names(["a", "b"], ["p"]).unwrap());
         let (a, b) = (v.agent("a").unwrap(), v.agent("b").unwrap());
         let p = v.atom("p", &[]).unwrap();
@@ -402,5 +430,11 @@ mod tests {
         let only_a = common(Group::of([a]));
         assert!(only_a.contains(WorldId::new(0)) && only_a.contains(WorldId::new(49)));
         assert!(!only_a.contains(WorldId::new(50)));
+        // Together a and b consider only world 49 possible at 49, and 50 at 50.
+        let distributed = m
+            .extension(&Formula::distributed(Group::All, Formula::atom(p)))
+            .unwrap();
+        let expected: Vec<usize> = (0..99).collect();
+        assert_eq!(distributed.iter().map(|w| w.index()).collect::<Vec<_>>(), expected);
     }
 }

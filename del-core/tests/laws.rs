@@ -8,7 +8,7 @@ mod common;
 use common::*;
 use del_core::action_type::public_announcement;
 use del_core::{
-    maximal_bisimulation, preserving_bisimulation, reference, ActionKind, AgentId,
+    maximal_bisimulation, preserving_bisimulation, reference, ActionKind, AgentId, AtomId,
     DistributedGroups, EventModel, Formula, Group, Guard, WorldId,
 };
 use proptest::prelude::*;
@@ -174,12 +174,24 @@ proptest! {
 
     #[test]
     fn relations_stored_by_classes_evaluate_as_their_edges(
-        (by_classes, by_edges) in prop_oneof![arb_s5_pair(40, 1), arb_s5_pair(100, 3)],
+        (by_classes, by_edges) in prop_oneof![
+            arb_s5_pair(40, 1),
+            arb_s5_pair(100, 3).prop_filter("past one word", |(m, _)| m.num_worlds() > 64),
+        ],
         f in arb_formula(),
     ) {
         // Every agent's relation of `by_classes` is stored by classes, so the evaluators'
-        // shortcuts for them (boxes, whether, common knowledge by components) all run.
+        // shortcuts for them (boxes, whether, distributed knowledge by joint classes, common
+        // knowledge by components) all run, on one word and past it.
         prop_assert_eq!(by_classes.extension(&f).unwrap(), by_edges.extension(&f).unwrap());
+        // Random formulas rarely hold across whole classes; a formula false at one world in
+        // eight makes common knowledge turn on which worlds the group's classes join.
+        let rare = Formula::not(Formula::and((0..ATOMS).map(|p| Formula::atom(AtomId::new(p)))));
+        for g in [Group::All, Group::of([AgentId::new(0), AgentId::new(2)])] {
+            for modal in [Formula::common(g.clone(), rare.clone()), Formula::distributed(g, rare.clone())] {
+                prop_assert_eq!(by_classes.extension(&modal).unwrap(), by_edges.extension(&modal).unwrap());
+            }
+        }
     }
 
     #[test]
