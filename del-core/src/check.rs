@@ -435,6 +435,9 @@ mod tests {
             .extension(&Formula::distributed(Group::All, Formula::atom(p)))
             .unwrap();
         let expected: Vec<usize> = (0..99).collect();
-        assert_eq!(distributed.iter().map(|w| w.index()).collect::<Vec<_>>(), expected);
+        assert_eq!(
+            distributed.iter().map(|w| w.index()).collect::<Vec<_>>(),
+            expected
+        );
     }
 }

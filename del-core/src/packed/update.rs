@@ -317,12 +317,12 @@ fn build_product<D: DynamicFallback + ?Sized>(
             let mut word = 0u64;
             if q != NO_FRAME {
                 let event_successors = action.frames()[q as usize].successors(EventId::new(e));
-                for v in bits(source.index.successors_of(a, w)) {
-                    for f in event_successors {
-                        let f = f.index();
-                        if pre[f] >> v & 1 == 0 {
-                            continue;
-                        }
+                let worlds = source.index.successors_of(a, w);
+                // Per event, only the successor worlds that admit it: one AND instead of a
+                // test per world.
+                for f in event_successors {
+                    let f = f.index();
+                    for v in bits(worlds & pre[f]) {
                         let slot = &mut pair_of[v * k + f];
                         if *slot == NO_PAIR {
                             if origin.len() == PACKED_MAX_WORLDS {
