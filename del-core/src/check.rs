@@ -282,6 +282,16 @@ impl KripkeModel {
         reaches_outside
     }
 
+    /// Each member's class of each world, when every member's relation is stored by classes
+    /// and there is a member (an empty group quantifies over nothing, which no partition
+    /// says).
+    fn member_partitions(&self, group: &[AgentId]) -> Option<SmallVec<[&[u32]; 4]>> {
+        if group.is_empty() {
+            return None;
+        }
+        group.iter().map(|&a| self.relation(a).classes()).collect()
+    }
+
     /// The members' relations, when every one is stored by classes (and there is a
     /// member): their intersection is the equivalence whose classes are the tuples of the
     /// members' classes, numbered here in order of first appearance.
@@ -290,13 +300,7 @@ impl KripkeModel {
     ///
     /// O(|G| · |W|) expected.
     fn joint_classes(&self, group: &[AgentId]) -> Option<Vec<u32>> {
-        if group.is_empty() {
-            return None;
-        }
-        let partitions: SmallVec<[&[u32]; 4]> = group
-            .iter()
-            .map(|&a| self.relation(a).classes())
-            .collect::<Option<_>>()?;
+        let partitions = self.member_partitions(group)?;
         let mut numbers: rustc_hash::FxHashMap<SmallVec<[u32; 4]>, u32> = Default::default();
         let joint = (0..self.num_worlds())
             .map(|w| {
@@ -315,13 +319,7 @@ impl KripkeModel {
     ///
     /// O(|G| · |W| · α(|W|)), where the edges would be O(Σ_a Σ_classes |class|²).
     fn class_components(&self, group: &[AgentId]) -> Option<Vec<u32>> {
-        if group.is_empty() {
-            return None;
-        }
-        let partitions: SmallVec<[&[u32]; 4]> = group
-            .iter()
-            .map(|&a| self.relation(a).classes())
-            .collect::<Option<_>>()?;
+        let partitions = self.member_partitions(group)?;
         let mut components = UnionFind::new(self.num_worlds());
         let mut first = Vec::new();
         for classes in partitions {
