@@ -397,6 +397,10 @@ impl<'t> StateSpace<'t> {
 
     /// Whether `formula` holds at every designated world of state `id`, in plain DEL.
     ///
+    /// States are contracted so as to keep the formulas of the task; distributed knowledge of
+    /// a group the task does not use is read off the contracted state, which may differ from
+    /// the uncontracted models the state stands for (see [`DistributedGroups`]).
+    ///
     /// # Errors
     ///
     /// A formula that does not fit the vocabulary.
