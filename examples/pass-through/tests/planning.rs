@@ -4,6 +4,7 @@
 //! refuses, naming the carrier; strict search returns a policy that relies on no vacuous
 //! knowledge.
 
+use del_core::{Formula, Group};
 use del_plan::ground_task::GroundTask;
 use del_plan::policy::Policy;
 use del_plan::search::{Outcome, Planner, PlannerConfig, Semantics};
@@ -127,4 +128,46 @@ fn no_sequential_plan_exists_without_observing_outcomes() {
     let task = task(Exchange::SemiPrivate);
     let (outcome, _) = Planner::new(&task, PlannerConfig::new()).bfs().unwrap();
     assert!(matches!(outcome, Outcome::Unsolvable));
+}
+
+#[test]
+fn the_scouts_learn_together_which_bay_is_open() {
+    // The point of Table 2's fourth row, as a goal: for every bay, the scouts' distributed
+    // knowledge settles whether it is open. Planning with distributed knowledge keeps the
+    // joint relation through contraction.
+    let d = PassThrough::new(Exchange::SemiPrivate);
+    let vocab = d.vocab();
+    let scouts = Group::of([vocab.agent("west").unwrap(), vocab.agent("east").unwrap()]);
+    let settled: Vec<Formula> = ["t1", "t2", "t3"]
+        .iter()
+        .map(|t| {
+            let open = Formula::atom(vocab.atom("open", &[t]).unwrap());
+            Formula::or([
+                Formula::distributed(scouts.clone(), open.clone()),
+                Formula::distributed(scouts.clone(), Formula::not(open)),
+            ])
+        })
+        .collect();
+    let goal = Formula::and(settled);
+    let task = GroundTask::new(
+        "pass-through",
+        "scouts-know",
+        d.initial().clone(),
+        d.actions().to_vec(),
+        goal,
+    );
+    // Neither scout alone knows, and D{west,east} does not yet either.
+    assert!(!task.initial.satisfies(&task.goal).unwrap());
+    let policy = plan(&task, Semantics::Strict);
+    // One survey each: the first sighting of an open bay ends the branch.
+    assert_eq!(
+        (policy.num_nodes(), policy.depth(), policy.num_leaves()),
+        (2, 2, 3)
+    );
+    for leaf_path in policy.leaves_paths() {
+        assert!(leaf_path.iter().all(|s| s.action.starts_with("survey_")));
+    }
+    // Checked on the uncontracted models, step by step.
+    let verdict = validate_policy(&task, &policy, Semantics::Strict).unwrap();
+    assert!(verdict.valid, "{}", verdict.reason);
 }
