@@ -70,6 +70,9 @@ fn strict_planners_refuse_distributed_knowledge_that_holds_only_vacuously() {
     // At w1 the agents together consider no world possible: strictly, D_{a,b} ⊥ is vacuous.
     let task = task();
     let config = PlannerConfig::new().with_semantics(Semantics::Strict);
-    let (bfs, _) = Planner::new(&task, config).bfs().unwrap();
+    let planner = Planner::new(&task, config);
+    let (bfs, _) = planner.bfs().unwrap();
     assert!(matches!(bfs, Outcome::Unsolvable), "{bfs:?}");
+    let (aostar, _) = planner.aostar().unwrap();
+    assert!(matches!(aostar, Outcome::Unsolvable), "{aostar:?}");
 }
