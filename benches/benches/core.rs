@@ -1,5 +1,6 @@
 //! del-core benchmarks: product update and evaluation on muddy children (n = 10 and 12, that
-//! is 1 024 and 4 096 worlds), and contraction of a 10^5-world model.
+//! is 1 024 and 4 096 worlds), and contraction of a 10^5-world model (plain, and keeping
+//! distributed knowledge).
 //!
 //! Each group measures a baseline in the same run, so results are read as ratios: product
 //! update against cloning the model (one pass over its memory), the bitset evaluator against
@@ -8,7 +9,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use del_core::action_type::public_announcement;
-use del_core::reference;
+use del_core::{reference, DistributedGroups};
 use delkit_benches::{blown_up_model, muddy_children};
 use std::hint::black_box;
 
@@ -100,6 +101,13 @@ fn contraction(c: &mut Criterion) {
     });
     group.bench_function("canonical/102400", |b| {
         b.iter(|| black_box(model.canonical()))
+    });
+    // Keeping the distributed knowledge of all twelve children: one more relation in the
+    // signatures and the exactness check.
+    let mut everyone = DistributedGroups::new();
+    everyone.add_group(&model.vocab().agents().collect::<Vec<_>>());
+    group.bench_function("canonical_preserving_all/102400", |b| {
+        b.iter(|| black_box(model.canonical_preserving(&everyone)))
     });
     group.finish();
 }
