@@ -1,16 +1,26 @@
 //! Oracle tests of the packed fast path: a packed update is exactly the canonical form of the
-//! general product update (whole and by outcome), packing round-trips through models, and
-//! evaluation on packed words agrees with evaluation on the model.
+//! general product update (whole and by outcome), also when it keeps distributed knowledge,
+//! packing round-trips through models, and evaluation on packed words agrees with evaluation on
+//! the model.
 
 mod common;
 
 use common::*;
 use del_core::{
-    DistributedGroups, ModelErrorKind, ObservabilitySemantics, PackedAction, PackedCache,
-    PackedState, PackedUpdate, UpdateConfig, Vocabulary, PACKED_MAX_WORLDS,
+    AgentId, DistributedGroups, KripkeModel, ModelErrorKind, ObservabilitySemantics, PackedAction,
+    PackedCache, PackedRef, PackedState, PackedUpdate, UpdateConfig, Vocabulary, PACKED_MAX_WORLDS,
 };
 use proptest::prelude::*;
 use std::sync::Arc;
+
+/// Every group of two or more of the three agents.
+fn every_group() -> DistributedGroups {
+    let mut groups = DistributedGroups::new();
+    for g in [&[0, 1][..], &[0, 2], &[1, 2], &[0, 1, 2]] {
+        groups.add_group(&g.iter().map(|&a| AgentId::new(a)).collect::<Vec<_>>());
+    }
+    groups
+}
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
@@ -53,6 +63,52 @@ proptest! {
             prop_assert_eq!(outcomes, expected);
         } else {
             prop_assert!(outcomes.is_empty());
+        }
+    }
+
+    #[test]
+    fn a_packed_update_keeping_distributed_knowledge_keeps_it(
+        m in prop_oneof![arb_model(24), arb_model_varying(1, 24, 1)],
+        action in arb_event_model(),
+        split in any::<bool>(),
+        f in arb_formula(),
+    ) {
+        let groups = every_group();
+        let config = UpdateConfig::new();
+        let general = m.update_with(&action, config).unwrap();
+        let mut cache = PackedCache::new();
+        let compiled = PackedAction::keeping(action.clone(), groups.clone());
+        let packed = m.prepare().packed_update(&compiled, config, split, &mut cache).unwrap();
+        let Some(update) = general else {
+            prop_assert_eq!(packed, PackedUpdate::NotApplicable);
+            return Ok(());
+        };
+        if update.model.num_worlds() > PACKED_MAX_WORLDS {
+            prop_assert_eq!(packed, PackedUpdate::TooLarge);
+            return Ok(());
+        }
+        prop_assert_eq!(packed, PackedUpdate::Packed);
+        // The same partition as the general contraction (its classes may be numbered in
+        // another order where some had to be split), and every formula keeps its truth.
+        let check = |words: PackedRef<'_>, model: &KripkeModel| -> Result<(), TestCaseError> {
+            let expected = model.canonical_preserving(&groups);
+            let unpacked = words.to_model(m.vocab()).unwrap();
+            prop_assert_eq!(unpacked.num_worlds(), expected.model().num_worlds());
+            prop_assert_eq!(unpacked.satisfies(&f).unwrap(), model.satisfies(&f).unwrap());
+            if PackedState::from_canonical(&expected).unwrap().as_packed_ref() != words {
+                // Only a split class can make the numbering depend on the order of worlds,
+                // and its worlds are bisimilar.
+                prop_assert!(expected.model().contract().num_worlds() < expected.model().num_worlds());
+            }
+            Ok(())
+        };
+        check(cache.whole(), &update.model)?;
+        if split {
+            let outcomes = update.outcomes();
+            for ((event, words), outcome) in cache.outcomes().zip(&outcomes) {
+                prop_assert_eq!(event, outcome.event);
+                check(words, &outcome.model)?;
+            }
         }
     }
 

@@ -3,6 +3,7 @@
 //! evaluated once per update.
 
 use super::program::{NodeId, Program};
+use crate::distributed::DistributedGroups;
 use crate::event::{EventModel, Observability};
 use crate::ids::{AtomId, EventId, FrameId};
 
@@ -46,6 +47,8 @@ pub struct PackedAction {
     post_items: Vec<(AtomId, NodeId)>,
     /// How each agent observes.
     pub(super) observation: Vec<Observation>,
+    /// The groups whose distributed knowledge the updates' contraction keeps.
+    pub(super) keep: DistributedGroups,
 }
 
 /// How an agent observes the action, with its conditions compiled.
@@ -57,9 +60,20 @@ pub(super) enum Observation {
 }
 
 impl PackedAction {
-    /// Compiles `action`.
+    /// Compiles `action`; its updates are contracted by plain bisimulation, like
+    /// [`KripkeModel::canonical`](crate::KripkeModel::canonical).
     #[must_use]
     pub fn new(action: EventModel) -> Self {
+        Self::keeping(action, DistributedGroups::new())
+    }
+
+    /// Compiles `action` so that its updates are contracted keeping the distributed
+    /// knowledge of `keep`, like
+    /// [`KripkeModel::canonical_preserving`](crate::KripkeModel::canonical_preserving): the
+    /// same words, except where a class had to be split into single worlds, whose numbering
+    /// follows the order in which the product meets them.
+    #[must_use]
+    pub fn keeping(action: EventModel, keep: DistributedGroups) -> Self {
         let mut program = Program::default();
         // The designated events' preconditions first, as the first segment.
         let mut pre = vec![0; action.num_events()];
@@ -101,6 +115,7 @@ impl PackedAction {
             post_spans,
             post_items,
             observation,
+            keep,
         }
     }
 

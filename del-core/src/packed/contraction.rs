@@ -2,6 +2,7 @@
 //! words: the same partition, numbering and quotient as the general path.
 
 use super::{bits, header, NO_PAIR, PACKED_MAX_WORLDS};
+use crate::distributed::DistributedGroups;
 use std::cmp::Ordering;
 
 /// Scratch space of the contraction.
@@ -10,7 +11,8 @@ pub(super) struct Contraction {
     order: Vec<u8>,
     class: Vec<u32>,
     next_class: Vec<u32>,
-    /// The classes each agent reaches from each world (`a * 64 + p`).
+    /// The classes each agent (then each kept group, jointly) reaches from each world
+    /// (`a * 64 + p`).
     signature: Vec<u64>,
 }
 
@@ -21,6 +23,8 @@ pub(super) struct Product<'a> {
     pub(super) valuations: &'a [u64],
     /// `successors[a * 64 + p]`.
     pub(super) successors: &'a [u64],
+    /// The groups whose distributed knowledge the contraction keeps.
+    pub(super) groups: &'a DistributedGroups,
 }
 
 impl Product<'_> {
@@ -30,6 +34,13 @@ impl Product<'_> {
 
     fn successors(&self, a: usize, p: usize) -> u64 {
         self.successors[a * PACKED_MAX_WORLDS + p]
+    }
+
+    /// The worlds every member of `group` considers possible together at `p`.
+    fn joint_successors(&self, group: &[crate::ids::AgentId], p: usize) -> u64 {
+        group
+            .iter()
+            .fold(!0, |acc, a| acc & self.successors(a.index(), p))
     }
 
     /// The worlds reachable from `from` (itself included) through any agent's edges.
@@ -49,9 +60,71 @@ impl Product<'_> {
         reached
     }
 
+    /// Refines `class` on the worlds of `order` until a round splits nothing (see
+    /// [`crate::maximal_bisimulation`]); returns the number of classes.
+    fn refine(
+        &self,
+        order: &mut [u8],
+        class: &mut Vec<u32>,
+        next_class: &mut Vec<u32>,
+        signature: &mut [u64],
+        mut num_classes: usize,
+    ) -> usize {
+        let relations = self.num_agents + self.groups.iter().len();
+        loop {
+            for &p in order.iter() {
+                let p = p as usize;
+                for a in 0..self.num_agents {
+                    signature[a * PACKED_MAX_WORLDS + p] = class_word(class, self.successors(a, p));
+                }
+                for (g, group) in self.groups.iter().enumerate() {
+                    signature[(self.num_agents + g) * PACKED_MAX_WORLDS + p] =
+                        class_word(class, self.joint_successors(group, p));
+                }
+            }
+            let compare = |x: usize, y: usize| {
+                class[x].cmp(&class[y]).then_with(|| {
+                    (0..relations)
+                        .map(|r| {
+                            compare_class_lists(
+                                signature[r * PACKED_MAX_WORLDS + x],
+                                signature[r * PACKED_MAX_WORLDS + y],
+                            )
+                        })
+                        .find(|o| o.is_ne())
+                        .unwrap_or(Ordering::Equal)
+                })
+            };
+            order.sort_unstable_by(|&x, &y| compare(x as usize, y as usize));
+            let count = number_runs(order, next_class, |x, y| compare(x, y).is_eq());
+            std::mem::swap(class, next_class);
+            if count == num_classes {
+                return count;
+            }
+            num_classes = count;
+        }
+    }
+
+    /// The classes (as bits) that some world of `keep` reaches through every member of a
+    /// kept group but not through the group's joint relation.
+    fn inexact_classes(&self, keep: u64, class: &[u32]) -> u64 {
+        let mut inexact = 0;
+        for group in self.groups.iter() {
+            for p in bits(keep) {
+                let reached = group.iter().fold(!0, |acc, a| {
+                    acc & class_word(class, self.successors(a.index(), p))
+                });
+                inexact |= reached & !class_word(class, self.joint_successors(group, p));
+            }
+        }
+        inexact
+    }
+
     /// Appends to `out` the canonical form of the submodel on `keep` (closed under
     /// successors) with designated worlds `designated`: exactly what
-    /// [`KripkeModel::canonical`] computes, written as packed words.
+    /// [`crate::KripkeModel::canonical_preserving`] computes for the product's groups (with none,
+    /// [`crate::KripkeModel::canonical`]), written as packed words; where a class had to be split
+    /// into single worlds, they are numbered in product order.
     ///
     /// The refinement is [`crate::maximal_bisimulation`]'s, step for step: classes start by
     /// sorted valuation, and each round sorts the worlds by signature (class, then per agent
@@ -77,41 +150,29 @@ impl Product<'_> {
         // only grow and are never cleared: zeroing them cost more than the refinement.
         grow(class, PACKED_MAX_WORLDS);
         grow(next_class, PACKED_MAX_WORLDS);
-        grow(signature, self.num_agents * PACKED_MAX_WORLDS);
+        grow(
+            signature,
+            (self.num_agents + self.groups.iter().len()) * PACKED_MAX_WORLDS,
+        );
 
         order.sort_unstable_by(|&a, &b| self.valuation(a as usize).cmp(self.valuation(b as usize)));
         let mut num_classes =
             number_runs(order, class, |a, b| self.valuation(a) == self.valuation(b));
-        let class_word =
-            |class: &[u32], word: u64| bits(word).fold(0u64, |acc, v| acc | 1 << class[v]);
         if num_classes < order.len() {
+            // Refinement, then (with groups to keep) the exactness check and the split of
+            // inexact classes into single worlds, as `preserving_bisimulation` does.
             loop {
-                for &p in order.iter() {
-                    for a in 0..self.num_agents {
-                        signature[a * PACKED_MAX_WORLDS + p as usize] =
-                            class_word(class, self.successors(a, p as usize));
-                    }
-                }
-                let compare = |x: usize, y: usize| {
-                    class[x].cmp(&class[y]).then_with(|| {
-                        (0..self.num_agents)
-                            .map(|a| {
-                                compare_class_lists(
-                                    signature[a * PACKED_MAX_WORLDS + x],
-                                    signature[a * PACKED_MAX_WORLDS + y],
-                                )
-                            })
-                            .find(|o| o.is_ne())
-                            .unwrap_or(Ordering::Equal)
-                    })
-                };
-                order.sort_unstable_by(|&x, &y| compare(x as usize, y as usize));
-                let count = number_runs(order, next_class, |x, y| compare(x, y).is_eq());
-                std::mem::swap(class, next_class);
-                if count == num_classes {
+                num_classes = self.refine(order, class, next_class, signature, num_classes);
+                let inexact = self.inexact_classes(keep, class);
+                if inexact == 0 {
                     break;
                 }
-                num_classes = count;
+                order.sort_unstable_by_key(|&p| (class[p as usize], p));
+                next_class[..PACKED_MAX_WORLDS].copy_from_slice(&class[..PACKED_MAX_WORLDS]);
+                let old = &*next_class;
+                num_classes = number_runs(order, class, |x, y| {
+                    old[x] == old[y] && inexact >> old[x] & 1 == 0
+                });
             }
         }
         // The quotient: each class through its least world (bisimilar worlds share their
@@ -135,6 +196,11 @@ impl Product<'_> {
             }
         }
     }
+}
+
+/// The classes of the worlds of `word`, as bits.
+fn class_word(class: &[u32], word: u64) -> u64 {
+    bits(word).fold(0u64, |acc, v| acc | 1 << class[v])
 }
 
 /// Makes `buffer` at least `len` long.

@@ -16,8 +16,8 @@
 //! general path on random models and actions), so two states are equal packed exactly when
 //! they are bisimilar. Like plain contraction, it keeps the truth of every formula except
 //! distributed knowledge of groups of two or more agents, which bisimulation does not keep
-//! (see [`crate::DistributedGroups`]); a planner whose task uses that keeps such states as
-//! models contracted by [`crate::preserving_bisimulation`] instead.
+//! (see [`crate::DistributedGroups`]); an action compiled with [`PackedAction::keeping`]
+//! contracts its updates as [`crate::preserving_bisimulation`] does, keeping it.
 
 mod action;
 mod contraction;

@@ -154,6 +154,7 @@ pub(super) fn packed_update<D: DynamicFallback + ?Sized>(
         num_agents: source.num_agents,
         valuations: &cache.valuations,
         successors: &cache.successors,
+        groups: &action.keep,
     };
     let all = low_bits(cache.origin.len());
     cache.whole.clear();

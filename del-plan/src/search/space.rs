@@ -340,8 +340,11 @@ impl<'t> StateSpace<'t> {
             task,
             config,
             started: Instant::now(),
+            actions: actions
+                .into_iter()
+                .map(|action| PackedAction::keeping(action, keep.clone()))
+                .collect(),
             table: StateTable::new(keep),
-            actions: actions.into_iter().map(PackedAction::new).collect(),
             cache: PackedCache::new(),
             expansion: Expansion::default(),
             stats: Stats::default(),
@@ -545,9 +548,6 @@ impl<'t> StateSpace<'t> {
         }
         let config = self.task.update;
         let done = match at {
-            // Packed updates contract by plain bisimulation, which loses distributed
-            // knowledge: a task that uses it takes the general update.
-            _ if !self.table.keeps().is_empty() => PackedUpdate::TooLarge,
             At::Packed(prepared) => prepared.packed_update(compiled, config, split, cache)?,
             At::Model(prepared) => prepared.packed_update(compiled, config, split, cache)?,
         };

@@ -127,15 +127,15 @@ impl StateTable {
 /// [`PACKED_MAX_WORLDS`](del_core::PACKED_MAX_WORLDS) worlds, else the canonical model. This
 /// is the one place that decides, so equal states are always kept alike.
 ///
-/// A task whose formulas use distributed knowledge of groups (`keep` not empty) keeps every
-/// state as a model contracted so as to keep it
-/// ([`KripkeModel::canonical_preserving`]): packed states and their updates are contracted
-/// by plain bisimulation, which loses D_G.
+/// A task whose formulas use distributed knowledge of groups (`keep` not empty) has its
+/// states contracted so as to keep it ([`KripkeModel::canonical_preserving`]), as its
+/// compiled actions' packed updates are.
 pub(super) fn canonical_form(model: &KripkeModel, keep: &DistributedGroups) -> CanonicalForm {
-    if !keep.is_empty() {
-        return CanonicalForm::General(model.canonical_preserving(keep));
-    }
-    let canonical = model.canonical();
+    let canonical = if keep.is_empty() {
+        model.canonical()
+    } else {
+        model.canonical_preserving(keep)
+    };
     match PackedState::from_canonical(&canonical) {
         Some(packed) => CanonicalForm::Packed(packed),
         None => CanonicalForm::General(canonical),
