@@ -8,10 +8,38 @@ mod common;
 use common::*;
 use del_core::{
     AgentId, DistributedGroups, KripkeModel, ModelErrorKind, ObservabilitySemantics, PackedAction,
-    PackedCache, PackedRef, PackedState, PackedUpdate, UpdateConfig, Vocabulary, PACKED_MAX_WORLDS,
+    PackedCache, PackedRef, PackedState, PackedUpdate, Update, UpdateConfig, Vocabulary,
+    PACKED_MAX_WORLDS,
 };
 use proptest::prelude::*;
 use std::sync::Arc;
+
+/// Runs the packed and the general update of `m`: they must agree on whether there is a
+/// packed result (none when the action is not applicable, none when the product is too
+/// large). Returns the general update when there is one; the packed words are in `cache`.
+fn updates_agree(
+    m: &KripkeModel,
+    compiled: &PackedAction,
+    config: UpdateConfig,
+    split: bool,
+    cache: &mut PackedCache,
+) -> Result<Option<Update>, TestCaseError> {
+    let general = m.update_with(compiled.action(), config).unwrap();
+    let packed = m
+        .prepare()
+        .packed_update(compiled, config, split, cache)
+        .unwrap();
+    let Some(update) = general else {
+        prop_assert_eq!(packed, PackedUpdate::NotApplicable);
+        return Ok(None);
+    };
+    if update.model.num_worlds() > PACKED_MAX_WORLDS {
+        prop_assert_eq!(packed, PackedUpdate::TooLarge);
+        return Ok(None);
+    }
+    prop_assert_eq!(packed, PackedUpdate::Packed);
+    Ok(Some(update))
+}
 
 /// Every group of two or more of the three agents.
 fn every_group() -> DistributedGroups {
@@ -38,19 +66,11 @@ proptest! {
             ObservabilitySemantics::AtDesignated
         };
         let config = UpdateConfig::new().with_observability(semantics);
-        let general = m.update_with(&action, config).unwrap();
         let mut cache = PackedCache::new();
-        let compiled = PackedAction::new(action.clone());
-        let packed = m.prepare().packed_update(&compiled, config, split, &mut cache).unwrap();
-        let Some(update) = general else {
-            prop_assert_eq!(packed, PackedUpdate::NotApplicable);
+        let compiled = PackedAction::new(action);
+        let Some(update) = updates_agree(&m, &compiled, config, split, &mut cache)? else {
             return Ok(());
         };
-        if update.model.num_worlds() > PACKED_MAX_WORLDS {
-            prop_assert_eq!(packed, PackedUpdate::TooLarge);
-            return Ok(());
-        }
-        prop_assert_eq!(packed, PackedUpdate::Packed);
         let expected = PackedState::from_canonical(&update.model.canonical()).unwrap();
         prop_assert_eq!(cache.whole(), expected.as_packed_ref());
         let outcomes: Vec<_> = cache.outcomes().map(|(e, p)| (e, p.to_state())).collect();
@@ -75,19 +95,11 @@ proptest! {
     ) {
         let groups = every_group();
         let config = UpdateConfig::new();
-        let general = m.update_with(&action, config).unwrap();
         let mut cache = PackedCache::new();
-        let compiled = PackedAction::keeping(action.clone(), groups.clone());
-        let packed = m.prepare().packed_update(&compiled, config, split, &mut cache).unwrap();
-        let Some(update) = general else {
-            prop_assert_eq!(packed, PackedUpdate::NotApplicable);
+        let compiled = PackedAction::keeping(action, groups.clone());
+        let Some(update) = updates_agree(&m, &compiled, config, split, &mut cache)? else {
             return Ok(());
         };
-        if update.model.num_worlds() > PACKED_MAX_WORLDS {
-            prop_assert_eq!(packed, PackedUpdate::TooLarge);
-            return Ok(());
-        }
-        prop_assert_eq!(packed, PackedUpdate::Packed);
         // The same partition as the general contraction (its classes may be numbered in
         // another order where some had to be split), and every formula keeps its truth.
         let check = |words: PackedRef<'_>, model: &KripkeModel| -> Result<(), TestCaseError> {
