@@ -115,6 +115,8 @@ proptest! {
                 prop_assert_eq!(found, expected);
             }
         }
+        // Contracting again merges nothing more.
+        prop_assert_eq!(quotient.contract_preserving(&all).num_worlds(), quotient.num_worlds());
         // With no group it is plain contraction.
         prop_assert_eq!(m.canonical_preserving(&DistributedGroups::new()), m.canonical());
     }
