@@ -127,8 +127,9 @@ impl Product<'_> {
     /// into single worlds, they are numbered in product order.
     ///
     /// The refinement is [`crate::maximal_bisimulation`]'s, step for step: classes start by
-    /// sorted valuation, and each round sorts the worlds by signature (class, then per agent
-    /// the sorted list of classes reached, compared by length first) and numbers the runs.
+    /// sorted valuation, and each round sorts the worlds by signature (class, then per agent,
+    /// then per kept group jointly, the sorted list of classes reached, compared by length
+    /// first) and numbers the runs.
     /// With classes as bits of a word, two sorted lists of equal length compare as their
     /// least differing class: the list that has it is the smaller.
     pub(super) fn canonical_into(
