@@ -1,16 +1,18 @@
-//! Planner benchmarks: AO* on the report's pass-through problem, and breadth-first search on
-//! the corpus problems it solves quickly.
+//! Planner benchmarks: AO* on the report's pass-through problem (and on a scaled one, with and
+//! without a distributed-knowledge goal), and breadth-first search on the corpus problems it
+//! solves quickly.
 //!
 //! The baseline, measured in the same run, is one expansion of the initial state (every
 //! action applied, split into outcomes and put in canonical form): a planner's time divided
 //! by it is the number of expansions' worth of work it did.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use del_core::{Formula, Group};
 use del_plan::epddl::ground::ground;
 use del_plan::epddl::{load_task, SourceMap};
 use del_plan::ground_task::GroundTask;
 use del_plan::search::{Planner, PlannerConfig, Semantics, StateSpace};
-use pass_through::domain::{Exchange, PassThrough};
+use pass_through::domain::{Exchange, PassThrough, Shape};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
@@ -82,6 +84,54 @@ fn pass_through(c: &mut Criterion) {
     group.finish();
 }
 
+/// The scaled pass-through problem with four bays and three scouts, with its goal and with the
+/// goal also asking that the scouts' distributed knowledge settle every bay: what keeping
+/// distributed knowledge through contraction costs, as a ratio in the same run.
+fn distributed_goal(c: &mut Criterion) {
+    let mut group = c.benchmark_group("search/pass-through-4-3-1");
+    group.sample_size(10);
+    let shape = Shape::scaled(4, 3, 1);
+    let domain = PassThrough::with_shape(Exchange::SemiPrivate, &shape);
+    let vocab = domain.vocab();
+    let scouts = Group::of(
+        vocab
+            .agents()
+            .filter(|&a| vocab.agent_name(a).starts_with('s')),
+    );
+    let mut settled = vec![domain.goal()];
+    for bay in shape.bay_names() {
+        let open = Formula::atom(vocab.atom("open", &[&bay]).expect("a bay"));
+        settled.push(Formula::or([
+            Formula::distributed(scouts.clone(), open.clone()),
+            Formula::distributed(scouts.clone(), Formula::not(open)),
+        ]));
+    }
+    let task = |goal: Formula| {
+        GroundTask::new(
+            "pass-through",
+            "scaled",
+            domain.initial().clone(),
+            domain.actions().to_vec(),
+            goal,
+        )
+    };
+    let plain = task(domain.goal());
+    let with_distributed = task(Formula::and(settled));
+    group.bench_function("aostar_delivered", |b| {
+        b.iter(|| black_box(Planner::new(&plain, PlannerConfig::new()).aostar().unwrap()))
+    });
+    group.bench_function("aostar_delivered_and_scouts_settle_every_bay", |b| {
+        b.iter(|| {
+            black_box(
+                Planner::new(&with_distributed, PlannerConfig::new())
+                    .aostar()
+                    .unwrap(),
+            )
+        })
+    });
+    group.finish();
+}
+
 fn corpus_bfs(c: &mut Criterion) {
     let mut group = c.benchmark_group("search/corpus-bfs");
     group.sample_size(10);
@@ -149,5 +199,5 @@ fn corpus_bfs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, pass_through, corpus_bfs);
+criterion_group!(benches, pass_through, distributed_goal, corpus_bfs);
 criterion_main!(benches);
