@@ -1,7 +1,8 @@
 //! Property tests of the laws of the logic on random models (up to 30 worlds, 3 agents):
 //! the bitset evaluator agrees with the naive reference (oracle), contraction preserves
-//! truth (and with distributed knowledge, contraction that keeps it), [!⊤] is the identity up to bisimulation, public and semi-private updates keep S5
-//! models S5, D_{a} = K_a, and C_G → E_G → K_a for a ∈ G.
+//! truth (and, with distributed knowledge, the contraction that keeps it), [!⊤] is the
+//! identity up to bisimulation, public and semi-private updates keep S5 models S5,
+//! D_{a} = K_a, and C_G → E_G → K_a for a ∈ G.
 
 mod common;
 
@@ -94,10 +95,7 @@ proptest! {
         }
         // Exact for every group: the joint successors of a class in the quotient are the
         // classes of the joint successors of its members.
-        let mut all = DistributedGroups::new();
-        for g in [&[0, 1][..], &[0, 2], &[1, 2], &[0, 1, 2]] {
-            all.add_group(&g.iter().map(|&a| AgentId::new(a)).collect::<Vec<_>>());
-        }
+        let all = every_group();
         let partition = preserving_bisimulation(&generated, &all);
         let quotient = m.contract_preserving(&all);
         for w in generated.worlds() {

@@ -7,7 +7,7 @@ mod common;
 
 use common::*;
 use del_core::{
-    AgentId, DistributedGroups, KripkeModel, ModelErrorKind, ObservabilitySemantics, PackedAction,
+    DistributedGroups, KripkeModel, ModelErrorKind, ObservabilitySemantics, PackedAction,
     PackedCache, PackedRef, PackedState, PackedUpdate, Update, UpdateConfig, Vocabulary,
     PACKED_MAX_WORLDS,
 };
@@ -39,15 +39,6 @@ fn updates_agree(
     }
     prop_assert_eq!(packed, PackedUpdate::Packed);
     Ok(Some(update))
-}
-
-/// Every group of two or more of the three agents.
-fn every_group() -> DistributedGroups {
-    let mut groups = DistributedGroups::new();
-    for g in [&[0, 1][..], &[0, 2], &[1, 2], &[0, 1, 2]] {
-        groups.add_group(&g.iter().map(|&a| AgentId::new(a)).collect::<Vec<_>>());
-    }
-    groups
 }
 
 proptest! {

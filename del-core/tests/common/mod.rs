@@ -4,8 +4,8 @@
 
 use del_core::action_type::public_announcement;
 use del_core::{
-    ActionKind, ActionType, AgentId, AtomId, Event, EventModel, Formula, Group, KripkeModel,
-    ModelBuilder, Observer, ObserverRule, Visibility, Vocabulary, WorldId,
+    ActionKind, ActionType, AgentId, AtomId, DistributedGroups, Event, EventModel, Formula, Group,
+    KripkeModel, ModelBuilder, Observer, ObserverRule, Visibility, Vocabulary, WorldId,
 };
 use proptest::prelude::*;
 use std::sync::{Arc, OnceLock};
@@ -332,4 +332,13 @@ pub fn arb_event_model() -> impl Strategy<Value = EventModel> {
                 b.build().unwrap()
             })
     })
+}
+
+/// Every group of two or more of the three agents.
+pub fn every_group() -> DistributedGroups {
+    let mut groups = DistributedGroups::new();
+    for g in [&[0, 1][..], &[0, 2], &[1, 2], &[0, 1, 2]] {
+        groups.add_group(&g.iter().map(|&a| AgentId::new(a)).collect::<Vec<_>>());
+    }
+    groups
 }

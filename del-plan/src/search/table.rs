@@ -131,11 +131,8 @@ impl StateTable {
 /// states contracted so as to keep it ([`KripkeModel::canonical_preserving`]), as its
 /// compiled actions' packed updates are.
 pub(super) fn canonical_form(model: &KripkeModel, keep: &DistributedGroups) -> CanonicalForm {
-    let canonical = if keep.is_empty() {
-        model.canonical()
-    } else {
-        model.canonical_preserving(keep)
-    };
+    // With no group this is plain contraction (`canonical`).
+    let canonical = model.canonical_preserving(keep);
     match PackedState::from_canonical(&canonical) {
         Some(packed) => CanonicalForm::Packed(packed),
         None => CanonicalForm::General(canonical),
