@@ -81,7 +81,7 @@ fn the_t2_world_crosses_a_bay_known_only_by_elimination() {
     for seed in seeds() {
         let summary = run("t2", seed);
         check(&summary, "t2");
-        assert_eq!(summary.finish.leaf, Some(2), "the third leaf");
+        assert_eq!(summary.finish.leaf, Some(3), "the third leaf");
         route_checks(&summary, "t2");
     }
 }
@@ -95,7 +95,7 @@ fn the_t1_world_crosses_the_bay_its_scout_saw_free() {
     for seed in seeds() {
         let summary = run("t1", seed);
         check(&summary, "t1");
-        assert_eq!(summary.finish.leaf, Some(1), "the second leaf");
+        assert_eq!(summary.finish.leaf, Some(2), "the second leaf");
         route_checks(&summary, "t1");
     }
 }
@@ -109,7 +109,7 @@ fn the_t3_world_crosses_the_bay_its_scout_saw_free() {
     for seed in seeds() {
         let summary = run("t3", seed);
         check(&summary, "t3");
-        assert_eq!(summary.finish.leaf, Some(0), "the first leaf");
+        assert_eq!(summary.finish.leaf, Some(1), "the first leaf");
         route_checks(&summary, "t3");
     }
 }
@@ -170,4 +170,75 @@ fn a_run_past_its_time_limit_ends_with_the_reason() {
     let reason = summary.finish.reason.unwrap();
     assert!(reason.contains("time limit"), "{reason}");
     assert!(summary.finish.sim_s < 21.0, "{}", summary.finish.sim_s);
+}
+
+/// The public writer a mission driven from elsewhere (Python, MuJoCo) uses: a mission stepped
+/// by hand against the simulator, its outputs written by `write_outputs`, ends exactly as
+/// `run_world` does on the same seed, and writes the same files.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "drives the simulator: run in release (make mission-test)"
+)]
+fn a_mission_stepped_by_hand_writes_the_outputs_run_world_writes() {
+    use pass_through::executor::{Mission, MissionConfig};
+    use pass_through::run::{write_outputs, RunInputs};
+    use pass_through::sim::{SimConfig, Simulator};
+    use pass_through::world::World;
+
+    let layout = Layout::report();
+    let t2 = layout.world_named("t2").unwrap();
+    let mut world = Simulator::new(&layout, t2, SimConfig::new().with_seed(1)).unwrap();
+    let mut mission = Mission::new(&layout, MissionConfig::new()).unwrap();
+    let mut observations = world.observe();
+    let mut taken = 0;
+    while mission.finish().is_none() {
+        let commands = mission.step(&observations);
+        taken += mission.take_events().len();
+        observations = world.step(&commands).unwrap();
+    }
+    taken += mission.take_events().len();
+    assert_eq!(taken, mission.events().len(), "every event handed out once");
+    let dir = tempfile::tempdir().unwrap();
+    let inputs = RunInputs {
+        open: Some(t2),
+        seed: 1,
+        wall_s: 1.0,
+    };
+    let by_hand = write_outputs(dir.path(), &layout, &mission, &inputs).unwrap();
+    let other = tempfile::tempdir().unwrap();
+    let options = RunOptions {
+        seed: 1,
+        out: Some(other.path().to_owned()),
+        ..RunOptions::default()
+    };
+    let by_run = run_world(&layout, t2, &options).unwrap();
+    assert_eq!(by_hand.finish, by_run.finish);
+    assert_eq!(by_hand.figures, by_run.figures);
+    assert!(by_hand
+        .figures
+        .contains(&"region-after-last-exchange.png".to_owned()));
+    for file in by_hand.figures.iter().map(String::as_str).chain([
+        "run.jsonl",
+        "summary.json",
+        "policy.dot",
+    ]) {
+        assert!(dir.path().join(file).exists(), "{file}");
+    }
+    let kinds = |d: &std::path::Path| -> Vec<String> {
+        std::fs::read_to_string(d.join("run.jsonl"))
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["kind"].to_string())
+            .collect()
+    };
+    assert_eq!(kinds(dir.path()), kinds(other.path()));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["leaf"], 3, "1-based, as Table 5 prints it");
+    assert_eq!(summary["open"], "t2");
+    let shares = summary["time_shares"].as_object().unwrap();
+    let total: f64 = shares.values().map(|v| v.as_f64().unwrap()).sum();
+    assert!((total - 1.0).abs() < 1e-9, "{shares:?}");
 }

@@ -215,7 +215,7 @@ fn run(
         .map(|r| {
             format!(
                 "{}: {}",
-                r.open,
+                r.open.as_deref().unwrap_or("?"),
                 r.finish.reason.as_deref().unwrap_or("goal not reached")
             )
         })

@@ -56,7 +56,8 @@ pub struct Finish {
     pub contradictions: usize,
     /// Why the goal was not reached, when it was not.
     pub reason: Option<String>,
-    /// Which leaf of the policy the run ended on (by its position in `leaves_paths`).
+    /// Which leaf of the policy the run ended on, 1-based by its position in
+    /// `Policy::leaves_paths` (as Table 5 prints it).
     pub leaf: Option<usize>,
     /// How the crossing was safe: `observed free` or `K_carrier open(t)`.
     pub safe_by: Option<String>,
@@ -64,6 +65,9 @@ pub struct Finish {
     pub scouts_read: String,
     /// Seconds of simulated time the carrier's crossing took.
     pub cross_s: f64,
+    /// Length of the μ witness route the crossing followed (from the carrier's cell to the
+    /// dock, 4-connected cells by decreasing stage), metres.
+    pub witness_m: Option<f64>,
 }
 
 impl TableRow {

@@ -26,16 +26,20 @@
 //! - `survey`, `cross`: the two physical actions, as state machines stepped once a period.
 //! - `route`: the μ fixed point over the carrier's knowledge map and the model.
 //! - `log`: events, Table 4's rows and the run's [`Finish`].
+//! - `record`: what is kept for the figures (maps at surveys and exchanges, every W).
+//! - `timing`: the wall time of planning, SLAM, fusion, μ and navigation.
 
 mod cross;
 mod epistemic;
 mod error;
 mod log;
 mod plan;
+mod record;
 mod robot;
 mod route;
 mod steps;
 mod survey;
+mod timing;
 
 use serde_json::json;
 
@@ -43,8 +47,10 @@ pub use epistemic::{Applied, EpistemicState};
 pub use error::{MissionError, MissionErrorKind};
 pub use log::{Finish, MissionEvent, TableRow};
 pub use plan::{MissionAction, MissionPlan, DOMAIN, PROBLEM};
+pub use record::{ExchangeSnapshot, Record, RouteSnapshot, SurveySnapshot};
 pub use route::{evaluate_route, lifted_bays, RouteQuery};
 pub use survey::AGREEING_UPDATES;
+pub use timing::Timings;
 
 use cross::{Cross, CrossStep};
 use robot::RobotAgent;
@@ -146,7 +152,12 @@ pub struct Mission {
     node: Option<usize>,
     activity: Activity,
     now: f64,
+    /// Every event so far; `taken` of them have been handed out by `take_events`.
     events: Vec<MissionEvent>,
+    taken: usize,
+    record: Record,
+    mu_time: std::time::Duration,
+    exchange_time: std::time::Duration,
     table: Vec<TableRow>,
     routes: RouteLog,
     last_route: Option<RouteQuery>,
@@ -157,6 +168,7 @@ pub struct Mission {
     crossed: Option<(BayId, f64, f64, String)>,
     pending_event: Option<String>,
     seen_contradictions: Vec<usize>,
+    witness_m: Option<f64>,
 }
 
 impl Mission {
@@ -192,6 +204,10 @@ impl Mission {
             activity: Activity::Idle,
             now: 0.0,
             events: Vec::new(),
+            taken: 0,
+            record: Record::default(),
+            mu_time: std::time::Duration::ZERO,
+            exchange_time: std::time::Duration::ZERO,
             table: Vec::new(),
             routes: RouteLog::default(),
             last_route: None,
@@ -202,6 +218,7 @@ impl Mission {
             crossed: None,
             pending_event: None,
             seen_contradictions: vec![0; layout.bays().len()],
+            witness_m: None,
         };
         let p = &mission.plan.policy;
         let reported = format!(
@@ -217,7 +234,7 @@ impl Mission {
             "expansions": mission.plan.expansions, "millis": mission.plan.millis as u64,
         });
         mission.event(None, None, "plan", reported.clone(), data);
-        let query = mission.check_route("plan");
+        let query = mission.check_route("plan", false);
         let reported = format!(
             "{reported}; carrier {} W",
             if query.is_some_and(|q| q.carrier_in_w) {
@@ -231,6 +248,11 @@ impl Mission {
             .table
             .push(TableRow::new("plan".into(), reported, sizes));
         mission
+    }
+
+    /// The latest observation time seen, seconds.
+    pub fn now(&self) -> f64 {
+        self.now
     }
 
     /// The plan.
@@ -267,9 +289,49 @@ impl Mission {
         self.robots[robot.index()].pose()
     }
 
-    /// The events logged since the last call.
+    /// The events logged since the last call (the mission keeps them all: [`Mission::events`]).
     pub fn take_events(&mut self) -> Vec<MissionEvent> {
-        std::mem::take(&mut self.events)
+        let new = self.events[self.taken..].to_vec();
+        self.taken = self.events.len();
+        new
+    }
+
+    /// Every event logged so far, in order (the lines of `run.jsonl`).
+    pub fn events(&self) -> &[MissionEvent] {
+        &self.events
+    }
+
+    /// What the mission kept of its course for the figures.
+    pub fn record(&self) -> &Record {
+        &self.record
+    }
+
+    /// Wall time spent so far in planning, SLAM, fusion, μ and navigation.
+    pub fn timings(&self) -> Timings {
+        let mut slam = std::time::Duration::ZERO;
+        let mut fusion = self.exchange_time;
+        let mut navigation = std::time::Duration::ZERO;
+        for r in &self.robots {
+            slam += r.time.slam;
+            fusion += r.time.fusion;
+            navigation += r.time.navigation;
+        }
+        Timings {
+            planning_s: self.plan.millis as f64 / 1000.0,
+            slam_s: slam.as_secs_f64(),
+            fusion_s: fusion.as_secs_f64(),
+            mu_s: self.mu_time.as_secs_f64(),
+            navigation_s: navigation.as_secs_f64(),
+        }
+    }
+
+    /// Ends the mission now, with `reached_goal: false` and `reason` (for a caller whose world
+    /// failed or whose user interrupted the run); nothing if it has already ended. Every later
+    /// step tells every robot to stand still.
+    pub fn stop(&mut self, reason: impl Into<String>) {
+        if self.finish.is_none() {
+            self.end(false, Some(reason.into()));
+        }
     }
 
     /// Table 4 as the run reported it so far.
@@ -352,13 +414,20 @@ impl Mission {
             ),
             None => (None, 0.0, 0.0, None),
         };
-        let leaf = self.plan.policy.leaves_paths().iter().position(|path| {
-            path.len() == self.leaf_path.len()
-                && path
-                    .iter()
-                    .zip(&self.leaf_path)
-                    .all(|(s, (a, e))| &s.action == a && &s.event == e)
-        });
+        // 1-based, as Table 5 prints it.
+        let leaf = self
+            .plan
+            .policy
+            .leaves_paths()
+            .iter()
+            .position(|path| {
+                path.len() == self.leaf_path.len()
+                    && path
+                        .iter()
+                        .zip(&self.leaf_path)
+                        .all(|(s, (a, e))| &s.action == a && &s.event == e)
+            })
+            .map(|i| i + 1);
         let reached = reached && self.disagreements == 0;
         let reason = match (reached, reason) {
             (true, _) => None,
@@ -380,6 +449,7 @@ impl Mission {
             safe_by,
             scouts_read: self.scouts_read.join("; "),
             cross_s,
+            witness_m: self.witness_m,
         };
         let message = match &reason {
             None => format!("goal reached at {:.1} s", self.now),

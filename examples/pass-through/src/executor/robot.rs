@@ -4,6 +4,9 @@
 use del_grid::scan::LaserScan;
 use del_grid::{Cell, OccupancyGrid, Pose2};
 
+use std::time::{Duration, Instant};
+
+use super::timing::timed;
 use crate::knowledge::KnowledgeNode;
 use crate::layout::Layout;
 use crate::nav::{known_map, DriveStep, GlobalPlanner, NavMap, NavMapConfig, Navigator};
@@ -33,6 +36,16 @@ pub(crate) struct RobotAgent {
     /// Distance driven by the estimate, metres.
     pub(crate) driven: f64,
     last_pose: Pose2,
+    /// Wall time in this robot's SLAM, its fusion of its own map, and its navigation.
+    pub(crate) time: RobotTime,
+}
+
+/// Wall time one robot's parts took.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct RobotTime {
+    pub(crate) slam: Duration,
+    pub(crate) fusion: Duration,
+    pub(crate) navigation: Duration,
 }
 
 impl RobotAgent {
@@ -64,6 +77,7 @@ impl RobotAgent {
             last_integrated: None,
             driven: 0.0,
             last_pose: spec.start,
+            time: RobotTime::default(),
         }
     }
 
@@ -75,13 +89,16 @@ impl RobotAgent {
             (p.x - observation.odometry.x).hypot(p.y - observation.odometry.y) < MIN_TRAVEL
                 && crate::slam::wrap_angle(p.yaw - observation.odometry.yaw).abs() < MIN_TURN
         });
-        let update = if observation.scan.is_some() && !active && still {
-            let mut odometry_only = observation.clone();
-            odometry_only.scan = None;
-            self.slam.update(&odometry_only)
-        } else {
-            self.slam.update(observation)
-        };
+        let slam = &mut self.slam;
+        let update = timed(&mut self.time.slam, || {
+            if observation.scan.is_some() && !active && still {
+                let mut odometry_only = observation.clone();
+                odometry_only.scan = None;
+                slam.update(&odometry_only)
+            } else {
+                slam.update(observation)
+            }
+        });
         let pose = self.slam.pose();
         self.driven += (pose.x - self.last_pose.x).hypot(pose.y - self.last_pose.y);
         self.last_pose = pose;
@@ -101,7 +118,8 @@ impl RobotAgent {
     /// Brings the knowledge node's own layer up to date with the SLAM map.
     pub(crate) fn sync(&mut self) {
         if !self.synced {
-            self.node.update_own(&self.slam.occupancy());
+            let (node, slam) = (&mut self.node, &self.slam);
+            timed(&mut self.time.fusion, || node.update_own(&slam.occupancy()));
             self.synced = true;
         }
     }
@@ -136,10 +154,16 @@ impl RobotAgent {
         base: &OccupancyGrid,
         config: &NavMapConfig,
     ) -> DriveStep {
+        let started = Instant::now();
+        let fusion_before = self.time.fusion;
         let pose = self.pose();
         let scan = self.scan.clone();
         let bumper = self.bumper;
         let mut map = || self.navmap(base, config);
-        navigator.step(now, pose, scan.as_ref(), bumper, &mut map)
+        let step = navigator.step(now, pose, scan.as_ref(), bumper, &mut map);
+        // The fusion a navigation map triggers is counted as fusion, not twice.
+        let fused = self.time.fusion - fusion_before;
+        self.time.navigation += started.elapsed().saturating_sub(fused);
+        step
     }
 }

@@ -8,7 +8,9 @@ use serde_json::json;
 use super::cross::Cross;
 use super::epistemic::Applied;
 use super::log::TableRow;
+use super::record::{ExchangeSnapshot, RouteSnapshot, SurveySnapshot};
 use super::route::{evaluate_route, lifted_bays, RouteQuery};
+use super::timing::timed;
 use super::{Activity, Mission};
 use crate::layout::BayId;
 use crate::world::RobotId;
@@ -61,6 +63,15 @@ impl Mission {
             "cells": reading.cells, "observed": reading.observed, "occupied": reading.occupied,
         });
         self.event(Some(scout), Some(&name), "sensed", reported.clone(), data);
+        let robot = &mut self.robots[scout.index()];
+        robot.sync();
+        self.record.surveys.push(SurveySnapshot {
+            scout,
+            bay,
+            own: robot.node.own().clone(),
+            track: robot.slam.track().iter().map(|t| t.pose).collect(),
+            reading,
+        });
         self.table.push(TableRow::new(
             format!("survey({scout_name}, {bay_name})"),
             reported,
@@ -77,7 +88,18 @@ impl Mission {
         let receiver_name = self.robots[to.index()].name.clone();
         let sent = self.robots[from.index()].node.knowledge().fused().clone();
         let sender_own = self.robots[from.index()].node.read_own(bay);
-        let report = match self.robots[to.index()].node.receive(&sender_name, &sent) {
+        let before = self.robots[to.index()].node.knowledge().clone();
+        let receiver = &mut self.robots[to.index()].node;
+        let received = timed(&mut self.exchange_time, || {
+            receiver.receive(&sender_name, &sent)
+        });
+        self.record.exchanges.push(ExchangeSnapshot {
+            action: name.to_owned(),
+            receiver: to,
+            before,
+            after: self.robots[to.index()].node.knowledge().clone(),
+        });
+        let report = match received {
             Ok(report) => report,
             Err(e) => {
                 self.disagree(
@@ -153,7 +175,7 @@ impl Mission {
         ));
         if to == self.layout.carrier() {
             self.log_contradictions(to);
-            self.check_route(name);
+            self.check_route(name, true);
         }
     }
 
@@ -181,7 +203,10 @@ impl Mission {
     }
 
     /// Evaluates W and checks Proposition 2 (grounding 3); logs the region and the bays lifted.
-    pub(super) fn check_route(&mut self, when: &str) -> Option<RouteQuery> {
+    ///
+    /// `after_exchange` marks an evaluation an exchange to the carrier triggered (the figures'
+    /// before and after of the last exchange).
+    pub(super) fn check_route(&mut self, when: &str, after_exchange: bool) -> Option<RouteQuery> {
         let carrier = self.layout.carrier();
         self.robots[carrier.index()].sync();
         let carrier_name = self.robots[carrier.index()].name.clone();
@@ -191,14 +216,18 @@ impl Mission {
             .map(|b| self.state.open_at(&self.layout.bay(b).name))
             .collect();
         let robot = &self.robots[carrier.index()];
-        let query = match evaluate_route(
-            &self.layout,
-            robot.node.knowledge().fused(),
-            self.state.model(),
-            &carrier_name,
-            &open_at,
-            robot.cell(&self.layout),
-        ) {
+        let (layout, model) = (&self.layout, self.state.model());
+        let evaluated = timed(&mut self.mu_time, || {
+            evaluate_route(
+                layout,
+                robot.node.knowledge().fused(),
+                model,
+                &carrier_name,
+                &open_at,
+                robot.cell(layout),
+            )
+        });
+        let query = match evaluated {
             Ok(q) => q,
             Err(e) => {
                 self.disagree(
@@ -261,12 +290,17 @@ impl Mission {
             lifted,
         ));
         self.last_route = Some(query.clone());
+        self.record.routes.push(RouteSnapshot {
+            when: when.to_owned(),
+            after_exchange,
+            query: query.clone(),
+        });
         Some(query)
     }
 
     /// cross(carrier, bay): the route evaluated from where the carrier stands, then driven.
     pub(super) fn start_cross(&mut self, name: &str, carrier: RobotId, bay: BayId) {
-        let Some(query) = self.check_route(name) else {
+        let Some(query) = self.check_route(name, false) else {
             self.end(false, Some("no route evaluation".into()));
             return;
         };

@@ -8,7 +8,7 @@ use super::RunSummary;
 pub fn table_4(run: &RunSummary) -> String {
     let mut text = format!(
         "Table 4: the open = {} world, as the run reported it\n",
-        run.open
+        run.open.as_deref().unwrap_or("?")
     );
     let width = run
         .table
@@ -56,12 +56,12 @@ pub fn table_5(runs: &[RunSummary]) -> String {
         let _ = writeln!(
             text,
             "{:<5} {:<58} {:<16} {:<22} {:>7.0}s {:>6}",
-            run.open,
+            run.open.as_deref().unwrap_or("?"),
             f.scouts_read,
             route,
             f.safe_by.as_deref().unwrap_or("-"),
             f.sim_s,
-            f.leaf.map_or("-".to_owned(), |l| (l + 1).to_string())
+            f.leaf.map_or("-".to_owned(), |l| l.to_string())
         );
     }
     text
