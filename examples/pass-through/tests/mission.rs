@@ -37,6 +37,16 @@ fn check(summary: &RunSummary, open: &str) {
     );
     assert_eq!(f.disagreements, 0, "{open}");
     assert_eq!(f.crossed_bay.as_deref(), Some(open));
+    // The carrier followed μ's witness route: from its cell through the bay to the dock, at
+    // least the straight line from the south aisle to the dock, and driven within a few metres
+    // of it (the route is pulled taut, and detoured locally where a stretch is no longer safe).
+    let witness = f.witness_m.unwrap();
+    assert!(witness > 40.0, "{open}: {witness} m");
+    assert!(
+        (f.route_m - witness).abs() < 6.0,
+        "{open}: {} m driven, {witness} m",
+        f.route_m
+    );
 }
 
 fn route_checks(summary: &RunSummary, open: &str) {

@@ -336,11 +336,26 @@ impl Mission {
                 self.bay_name(bay)
             )
         };
+        let route = query.route.clone().unwrap_or_default();
         let cross = Cross::new(
             &self.layout,
             &self.robots[carrier.index()],
             query.safe_known.clone(),
+            &route,
             self.now,
+        );
+        let metres = cross.witness().length();
+        self.witness_m = Some(metres);
+        self.event(
+            Some(carrier),
+            Some(name),
+            "witness",
+            format!(
+                "witness route of W: {} cells, {metres:.1} m from the carrier's cell through {} to the dock",
+                route.len(),
+                self.bay_name(bay)
+            ),
+            json!({"bay": self.bay_name(bay), "cells": route.len(), "witness_m": metres}),
         );
         self.crossed = Some((bay, 0.0, 0.0, safe_by));
         self.activity = Activity::Cross(carrier, Box::new(cross));
@@ -355,6 +370,11 @@ impl Mission {
         };
         let metres = self.robots[carrier.index()].driven - cross.started_driven;
         let seconds = self.now - cross.started_at;
+        let (plans, repairs, fallbacks) = (
+            cross.plans(),
+            cross.witness().repairs(),
+            cross.witness().fallbacks(),
+        );
         if let Some(c) = &mut self.crossed {
             c.1 = metres;
             c.2 = seconds;
@@ -379,8 +399,10 @@ impl Mission {
             Some(carrier),
             Some(&name),
             "docked",
-            reported.clone(),
-            json!({"bay": bay_name, "route_m": metres, "cross_s": seconds}),
+            format!("{reported}; the witness route followed over {plans} plans, {repairs} stretches detoured locally, {fallbacks} plans on A* alone"),
+            json!({"bay": bay_name, "route_m": metres, "cross_s": seconds,
+                   "witness_m": self.witness_m, "plans": plans, "repairs": repairs,
+                   "fallbacks": fallbacks}),
         );
         self.table.push(TableRow::new(
             format!("cross({}, {bay_name})", self.robots[carrier.index()].name),

@@ -231,6 +231,11 @@ impl<P: GlobalPlanner> Navigator<P> {
         self.stats
     }
 
+    /// The planner.
+    pub fn planner(&self) -> &P {
+        &self.planner
+    }
+
     /// The goal.
     pub fn goal(&self) -> Goal {
         self.goal
