@@ -198,4 +198,34 @@ fn scene_lists_every_box_the_simulator_collides_with() {
         serde_json::from_str::<serde_json::Value>(&stdout).unwrap(),
         scene
     );
+    // The scene's own world is the default one; its loads are that world's entry.
+    assert_eq!(scene["open"], "t2");
+    assert_eq!(scene["loads"], worlds[1]["loads"]);
+    // The simulator's steps and noise, as the simulator's defaults hold them.
+    let config = pass_through::sim::SimConfig::new();
+    assert_eq!(scene["sim"]["control_period"], config.control_period());
+    assert_eq!(scene["sim"]["physics_step"], config.physics_step());
+    assert_eq!(
+        scene["lidar"]["range_sigma"],
+        config.lidar_noise().range_sigma
+    );
+    assert_eq!(scene["lidar"]["dropout"], config.lidar_noise().dropout);
+    let carrier = &scene["robots"][2];
+    assert_eq!(
+        carrier["odometry"]["yaw_bias"],
+        config.odometry_noise().yaw_bias
+    );
+    assert_eq!(
+        carrier["odometry_drift"]["yaw_bias"],
+        pass_through::sim::OdometryNoise::drifted().yaw_bias
+    );
+    // Another world by its open bay; an unknown one is refused by name.
+    let (code, stdout, _) = pass_through(&["scene", "--out", "-", "--open", "t1"]);
+    assert_eq!(code, 0);
+    let t1: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(t1["open"], "t1");
+    assert_eq!(t1["loads"], worlds[0]["loads"]);
+    let (code, _, stderr) = pass_through(&["scene", "--out", "-", "--open", "t9"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("no bay named \"t9\""), "{stderr}");
 }

@@ -80,6 +80,9 @@ enum Command {
         /// The file to write (`-` for standard output).
         #[arg(long)]
         out: PathBuf,
+        /// The world whose loads the scene places, by its open bay (default: the layout's).
+        #[arg(long)]
+        open: Option<String>,
         /// The layout file (default: the report's floor, embedded).
         #[arg(long)]
         layout: Option<PathBuf>,
@@ -110,7 +113,7 @@ fn main() -> ExitCode {
             quiet,
             drift,
         } => run(&open, out, seed, layout.as_deref(), quiet, drift),
-        Command::Scene { out, layout } => scene(&out, layout.as_deref()),
+        Command::Scene { out, open, layout } => scene(&out, open.as_deref(), layout.as_deref()),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -147,8 +150,22 @@ fn check(path: Option<&Path>) -> Result<(), String> {
     }
 }
 
-fn scene(out: &Path, path: Option<&Path>) -> Result<(), String> {
-    let json = load(path)?.scene_json();
+fn scene(out: &Path, open: Option<&str>, path: Option<&Path>) -> Result<(), String> {
+    let layout = load(path)?;
+    let open = match open {
+        None => layout.default_world(),
+        Some(name) => layout.bay_named(name).ok_or_else(|| {
+            let names: Vec<&str> = layout
+                .bay_ids()
+                .map(|b| layout.bay(b).name.as_str())
+                .collect();
+            format!(
+                "no bay named {name:?}: the layout's bays are {}",
+                names.join(", ")
+            )
+        })?,
+    };
+    let json = layout.scene_json_for(open);
     if out == Path::new("-") {
         println!("{json}");
         return Ok(());

@@ -38,7 +38,10 @@ use crate::world::RobotId;
 pub use error::{LayoutError, LayoutErrorKind};
 pub use plan::{cells_of, FloorPlan, Obstacle, ObstacleKind, TrueWorld};
 pub use rect::Rect;
-pub use scene::{Scene, SceneBox, SceneGrid, SceneLidar, SceneRobot, SceneWorld};
+pub use scene::{
+    Scene, SceneBox, SceneGrid, SceneHeights, SceneLidar, SceneOdometry, SceneRobot, SceneSim,
+    SceneWorld, LASER_HEIGHT,
+};
 
 /// The report's layout file, embedded.
 pub const REPORT_LAYOUT: &str = include_str!("../../layout/warehouse.toml");

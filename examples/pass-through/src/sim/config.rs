@@ -57,6 +57,17 @@ impl OdometryNoise {
     };
 }
 
+impl OdometryNoise {
+    /// The report's drifted carrier (Section 8, `--drift`): the default noise with the wheels
+    /// 0.1 % apart, so that the carrier (0.4 m wheel base) drifts 2.5 mrad per metre driven.
+    pub fn drifted() -> OdometryNoise {
+        OdometryNoise {
+            yaw_bias: 0.001,
+            ..OdometryNoise::default()
+        }
+    }
+}
+
 impl Default for OdometryNoise {
     /// 2 mm per √m on each wheel, a 0.5 % scale error and a 0.05 % difference between the
     /// wheels: the carrier (0.4 m wheel base) drifts 1.25 mrad per metre, 4.3° over the 60 m
