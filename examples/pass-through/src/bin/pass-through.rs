@@ -232,7 +232,7 @@ fn run(
         .map(|r| {
             format!(
                 "{}: {}",
-                r.open,
+                r.open.as_deref().unwrap_or("?"),
                 r.finish.reason.as_deref().unwrap_or("goal not reached")
             )
         })
