@@ -100,6 +100,12 @@ class Recorder:
         layout: the frame's size and parts.
         stills: keep a copy of the frame at each dispatched action, exchange and docking
             (:attr:`stills`), for notebooks and README pictures.
+        quality: the H.264 quality of imageio-ffmpeg (0-10).
+        samples: multisampling of the offscreen buffer (MuJoCo's ``offsamples``); 2 smooths
+            the racks' edges at about half the cost of MuJoCo's default 4 in software.
+
+    The recorder sets the model's offscreen buffer size and samples before it makes its
+    renderers (visual fields only: the physics is not touched).
 
     Raises:
         GLBackendError: MuJoCo cannot render offscreen here (the message names ``MUJOCO_GL``).
@@ -117,6 +123,7 @@ class Recorder:
         layout: FilmLayout = FilmLayout(),
         stills: bool = True,
         quality: float = 6.0,
+        samples: int = 2,
     ) -> None:
         if not (isinstance(fps, int) and fps > 0):
             raise ValueError(f"fps: {fps!r} is not a positive int")
@@ -140,6 +147,7 @@ class Recorder:
         self._scouts = [robot["name"] for robot in robots if robot.get("role") == "scout"]
         self._others = [name for name in self._robots if name not in self._scouts]
         self._open_bay = str(world.open)
+        self._colours = [self._body_colour(world.model, name, i) for i, name in enumerate(self._robots)]
 
         model = world.model
         # The offscreen buffer must hold the largest view; raising it touches no physics.
@@ -148,6 +156,7 @@ class Recorder:
         model.vis.global_.offheight = max(
             int(model.vis.global_.offheight), layout.top_height, layout.chase_height
         )
+        model.vis.quality.offsamples = int(samples)
         self._top = mujoco.Renderer(model, layout.top_height, layout.top_width)
         self._chase = mujoco.Renderer(model, layout.chase_height, chase_width)
         for renderer in (self._top, self._chase):
@@ -297,6 +306,20 @@ class Recorder:
     def __exit__(self, *exc: Any) -> None:
         self.close()
 
+    @staticmethod
+    def _body_colour(model: Any, name: str, index: int) -> Tuple[int, int, int]:
+        """The colour the scene gives the robot's body (its first visible geom), so that the
+        labels match the picture; a fixed palette when the body has no coloured geom."""
+        try:
+            body = model.body(name).id
+        except KeyError:
+            body = -1
+        for geom in np.flatnonzero(model.geom_bodyid == body):
+            r, g, b, a = model.geom_rgba[geom]
+            if a > 0 and model.geom_matid[geom] < 0:
+                return (int(r * 255), int(g * 255), int(b * 255))
+        return _ROBOT_COLOURS[index % len(_ROBOT_COLOURS)]
+
     def _choose_acting(self, now: float, window_s: float = 2.0, moved_m: float = 0.05) -> str:
         """The robot the chase view follows: the current one while it moves, else the robot that
         moved most in the last ``window_s`` seconds, else the current one (the carrier at first).
@@ -340,7 +363,7 @@ class Recorder:
         draw.text((u, v), "dock", font=font(15), fill=(255, 230, 120), anchor="mm",
                   stroke_width=2, stroke_fill="black")
         for index, name in enumerate(self._robots):
-            colour = _ROBOT_COLOURS[index % len(_ROBOT_COLOURS)]
+            colour = self._colours[index]
             track = self._tracks[name]
             if len(track) >= 2:
                 pixels = to_pixels([(x, y) for _, x, y in track])
