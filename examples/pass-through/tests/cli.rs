@@ -229,3 +229,111 @@ fn scene_lists_every_box_the_simulator_collides_with() {
     assert_eq!(code, 1);
     assert!(stderr.contains("no bay named \"t9\""), "{stderr}");
 }
+
+#[test]
+fn run_refuses_an_unknown_world_a_failing_floor_and_a_policy_of_another_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let out = out.to_str().unwrap();
+    // An unknown world is bad usage, named with the choices.
+    let (code, _, stderr) = pass_through(&["run", "--open", "t9", "--out", out]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("--open t9") && stderr.contains("t1, t2, t3 (or all)"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    // A floor that fails a check: refused before anything moves, the check named.
+    let narrow = dir.path().join("narrow.toml");
+    let text = REPORT_LAYOUT
+        .replacen(
+            "name = \"t2\"\nx = 0.0\nwidth = 2.6",
+            "name = \"t2\"\nx = 0.0\nwidth = 0.6",
+            1,
+        )
+        .replacen("width = 1.8", "width = 0.5", 1);
+    std::fs::write(&narrow, text).unwrap();
+    let (code, _, stderr) = pass_through(&["run", "--layout", narrow.to_str().unwrap()]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(
+        stderr.contains("floor check failed: through t2:"),
+        "{stderr}"
+    );
+    // A policy that does not solve the problem (crossing t2 before anybody knows anything),
+    // one naming an action the problem does not have, and a file that is not a policy: each
+    // refused naming the file.
+    for (file, body, why) in [
+        (
+            "rash.json",
+            r#"{"root": 0, "nodes": [{"action": "cross_carrier_t2", "sensing": false,
+                "branches": [{"event": null, "next": null}]}]}"#,
+            "not a policy of the pass-through problem",
+        ),
+        (
+            "alien.json",
+            r#"{"root": 0, "nodes": [{"action": "fly_carrier_t2", "sensing": false,
+                "branches": [{"event": null, "next": null}]}]}"#,
+            "fly_carrier_t2",
+        ),
+        ("broken.json", "{", "not JSON"),
+    ] {
+        let path = dir.path().join(file);
+        std::fs::write(&path, body).unwrap();
+        let (code, _, stderr) = pass_through(&["run", "--policy", path.to_str().unwrap()]);
+        assert_eq!(code, 1, "{file}: {stderr}");
+        assert!(
+            stderr.contains(file) && stderr.contains(why),
+            "{file}: {stderr}"
+        );
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+    let missing = dir.path().join("missing.json");
+    let (code, _, stderr) = pass_through(&["run", "--policy", missing.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("missing.json"), "{stderr}");
+    let (code, _, stderr) = pass_through(&["run", "--time-limit", "-1"]);
+    assert_eq!(code, 2, "{stderr}");
+}
+
+/// A run that cannot finish in its time limit ends, writes `reached_goal: false` and the reason
+/// into summary.json, and exits 1 naming it; never a hang.
+#[test]
+fn a_run_past_its_time_limit_writes_the_reason_and_exits_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t2");
+    let (code, stdout, stderr) = pass_through(&[
+        "run",
+        "--open",
+        "t2",
+        "--time-limit",
+        "3",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(stderr.contains("time limit of 3 s passed"), "{stderr}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["reached_goal"], false);
+    assert!(summary["reason"]
+        .as_str()
+        .unwrap()
+        .contains("time limit of 3 s passed"));
+    assert!(summary["sim_s"].as_f64().unwrap() < 4.0);
+    assert!(out.join("run.jsonl").exists() && out.join("floorplan.png").exists());
+    // The policy the run was given by file runs as the one it plans.
+    let policy = dir.path().join("policy.json");
+    let plan = pass_through::executor::MissionPlan::new(&Layout::report()).unwrap();
+    std::fs::write(&policy, plan.policy.to_json().to_string()).unwrap();
+    let (code, stdout, _) = pass_through(&[
+        "run",
+        "--policy",
+        policy.to_str().unwrap(),
+        "--time-limit",
+        "1",
+        "--quiet",
+    ]);
+    assert_eq!(code, 1);
+    assert!(stdout.contains("Table 4: the open = t2 world"), "{stdout}");
+}

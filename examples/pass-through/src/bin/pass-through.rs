@@ -4,14 +4,16 @@
 //! for a second world implementation (MuJoCo from Python); `run` runs the mission in the
 //! simulator (Tables 4 and 5, run.jsonl, summary.json, policy.dot).
 //!
-//! Exit status: 0 when everything passed, 1 when the layout was refused or a check failed (the
-//! first failure is named), 2 for bad usage.
+//! Exit status: 0 when everything passed, 1 when the layout or a policy was refused, a check
+//! failed (the first failure is named) or a run did not reach the goal, 2 for bad usage (an
+//! unknown option or world to run).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use del_grid::mapfile::{save_map, write_atomically, SaveOptions};
+use pass_through::executor::{MissionConfig, MissionPlan};
 use pass_through::figures::floor_plan_picture;
 use pass_through::floor::check_floor;
 use pass_through::layout::Layout;
@@ -73,6 +75,14 @@ enum Command {
         /// a carrier that maps at its odometry's poses, over half a metre off by t2.
         #[arg(long)]
         drift: bool,
+        /// Run this policy (JSON, as `delkit plan --json` writes it) instead of planning one;
+        /// it must solve the pass-through problem and name the layout's robots and bays.
+        #[arg(long)]
+        policy: Option<PathBuf>,
+        /// Seconds of simulated time after which a run that has not docked ends with
+        /// `reached_goal: false` and the reason.
+        #[arg(long, default_value_t = 600.0)]
+        time_limit: f64,
     },
     /// Writes the scene (every box, robot, bay and world's loads, derived from the layout) as
     /// JSON, for a second world implementation such as a MuJoCo scene.
@@ -98,13 +108,14 @@ fn main() -> ExitCode {
         }
     };
     let outcome = match cli.command {
-        Command::Check { layout } => check(layout.as_deref()),
+        Command::Check { layout } => check(layout.as_deref()).map_err(Failure::Failed),
         Command::Floorplan {
             out,
             layout,
             world,
             scale,
-        } => floorplan(&out, layout.as_deref(), world.as_deref(), scale as usize),
+        } => floorplan(&out, layout.as_deref(), world.as_deref(), scale as usize)
+            .map_err(Failure::Failed),
         Command::Run {
             open,
             out,
@@ -112,16 +123,57 @@ fn main() -> ExitCode {
             layout,
             quiet,
             drift,
-        } => run(&open, out, seed, layout.as_deref(), quiet, drift),
-        Command::Scene { out, open, layout } => scene(&out, open.as_deref(), layout.as_deref()),
+            policy,
+            time_limit,
+        } => run(&RunArgs {
+            open,
+            out,
+            seed,
+            layout,
+            quiet,
+            drift,
+            policy,
+            time_limit,
+        }),
+        Command::Scene { out, open, layout } => {
+            scene(&out, open.as_deref(), layout.as_deref()).map_err(Failure::Failed)
+        }
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
+        Err(Failure::Failed(message)) => {
             eprintln!("pass-through: {message}");
             ExitCode::from(1)
         }
+        Err(Failure::Usage(message)) => {
+            eprintln!("pass-through: {message}");
+            ExitCode::from(2)
+        }
     }
+}
+
+/// Why a command did not succeed: exit 1 (refused or failed) or 2 (bad usage).
+enum Failure {
+    Failed(String),
+    Usage(String),
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Failure {
+        Failure::Failed(message)
+    }
+}
+
+/// The options of `run`.
+struct RunArgs {
+    open: String,
+    out: Option<PathBuf>,
+    seed: u64,
+    layout: Option<PathBuf>,
+    quiet: bool,
+    drift: bool,
+    policy: Option<PathBuf>,
+    time_limit: f64,
 }
 
 fn load(path: Option<&Path>) -> Result<Layout, String> {
@@ -199,29 +251,52 @@ fn floorplan(
     Ok(())
 }
 
-fn run(
-    open: &str,
-    out: Option<PathBuf>,
-    seed: u64,
-    path: Option<&Path>,
-    quiet: bool,
-    drift: bool,
-) -> Result<(), String> {
-    let layout = load(path)?;
+fn run(args: &RunArgs) -> Result<(), Failure> {
+    let layout = load(args.layout.as_deref())?;
+    if args.open != "all" {
+        if let Err(e) = layout.world_named(&args.open) {
+            let worlds: Vec<&str> = layout
+                .worlds()
+                .iter()
+                .map(|&w| layout.bay(w).name.as_str())
+                .collect();
+            return Err(Failure::Usage(format!(
+                "--open {}: {e}; the layout's worlds are {} (or all)",
+                args.open,
+                worlds.join(", ")
+            )));
+        }
+    }
+    if !(args.time_limit > 0.0 && args.time_limit.is_finite()) {
+        return Err(Failure::Usage(format!(
+            "--time-limit {}: a positive number of seconds",
+            args.time_limit
+        )));
+    }
     if let Some(failure) = check_floor(&layout).first_failure() {
-        return Err(format!(
+        return Err(Failure::Failed(format!(
             "floor check failed: {}: {}",
             failure.name, failure.figures
-        ));
+        )));
     }
-    let options = RunOptions {
-        seed,
-        out,
-        progress: !quiet,
-        drift,
-        ..RunOptions::default()
+    let plan = match &args.policy {
+        None => None,
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("policy {}: {e}", path.display()))?;
+            let name = path.display().to_string();
+            Some(MissionPlan::from_policy_json(&layout, &name, &text).map_err(|e| e.to_string())?)
+        }
     };
-    let runs = run_worlds(&layout, open, &options).map_err(|e| e.to_string())?;
+    let options = RunOptions {
+        seed: args.seed,
+        out: args.out.clone(),
+        progress: !args.quiet,
+        drift: args.drift,
+        mission: MissionConfig::new().with_time_limit(args.time_limit),
+        plan,
+    };
+    let runs = run_worlds(&layout, &args.open, &options).map_err(|e| e.to_string())?;
     for run in &runs {
         println!("{}", table_4(run));
     }
@@ -240,6 +315,9 @@ fn run(
     if failed.is_empty() {
         Ok(())
     } else {
-        Err(format!("the goal was not reached in {}", failed.join("; ")))
+        Err(Failure::Failed(format!(
+            "the goal was not reached in {}",
+            failed.join("; ")
+        )))
     }
 }

@@ -164,6 +164,42 @@ impl MissionPlan {
         MissionPlan::with_policy(layout, task, policy, millis, stats.expansions)
     }
 
+    /// Takes a policy from JSON (`delkit plan --json`'s output, or a policy's own JSON) for the
+    /// embedded pass-through problem: it must solve the problem in strict semantics (every
+    /// branch applicable, a branch for every outcome, the goal at every leaf, checked by
+    /// del-plan's validator) and resolve against `layout`. `name` names the policy's source in
+    /// errors.
+    ///
+    /// # Errors
+    /// [`MissionError`] of kind `Policy` naming `name` and why: not JSON, not a policy, an
+    /// action or event the problem does not have, a policy that does not reach the goal, or an
+    /// action the layout does not have.
+    pub fn from_policy_json(
+        layout: &Layout,
+        name: &str,
+        text: &str,
+    ) -> Result<MissionPlan, MissionError> {
+        let refused = |why: String| {
+            MissionError::new(
+                super::MissionErrorKind::Policy,
+                format!("{name}: not a policy of the pass-through problem: {why}"),
+            )
+        };
+        let task = del_plan::load(
+            Source::text("domain.epddl", DOMAIN),
+            Source::text("problem.epddl", PROBLEM),
+            &[],
+        )
+        .map_err(|e| MissionError::plan(e.to_string()))?;
+        let policy = Policy::from_json(text).map_err(|e| refused(e.to_string()))?;
+        let validation = del_plan::validate::validate_policy(&task, &policy, Semantics::Strict)
+            .map_err(|e| refused(e.to_string()))?;
+        if !validation.valid {
+            return Err(refused(validation.reason));
+        }
+        MissionPlan::with_policy(layout, task, policy, 0, 0).map_err(|e| refused(e.to_string()))
+    }
+
     /// Takes an already planned policy for `task`, resolving it against `layout`.
     ///
     /// # Errors
@@ -220,6 +256,29 @@ mod tests {
                 bay: layout.bay_named("t3").unwrap()
             }
         );
+    }
+
+    #[test]
+    fn a_policy_from_json_must_solve_the_problem() {
+        let layout = Layout::report();
+        let planned = MissionPlan::new(&layout).unwrap();
+        let text = planned.policy.to_json().to_string();
+        let taken = MissionPlan::from_policy_json(&layout, "p.json", &text).unwrap();
+        assert_eq!(taken.policy, planned.policy);
+        // Crossing t2 at once: applicable in no designated world where nobody knows anything.
+        let rash = Policy::chain(["cross_carrier_t2"]).to_json().to_string();
+        let e = MissionPlan::from_policy_json(&layout, "rash.json", &rash).unwrap_err();
+        assert_eq!(e.kind(), super::super::MissionErrorKind::Policy);
+        assert!(
+            e.to_string()
+                .starts_with("rash.json: not a policy of the pass-through problem"),
+            "{e}"
+        );
+        let alien = Policy::chain(["fly_carrier_t2"]).to_json().to_string();
+        let e = MissionPlan::from_policy_json(&layout, "alien.json", &alien).unwrap_err();
+        assert!(e.to_string().contains("fly_carrier_t2"), "{e}");
+        let e = MissionPlan::from_policy_json(&layout, "x.json", "{").unwrap_err();
+        assert!(e.to_string().contains("not JSON"), "{e}");
     }
 
     #[test]
