@@ -9,9 +9,9 @@ applied by its compiler), and the extent of the cut is compared with the plan's 
 same name (the names :func:`delkit.mujoco.scene.placed_boxes` gives). A geom refused is named
 with both extents and the side that is off, e.g. a quarter-turned rack:
 
-    rack_00 ('block row 1, west wall-t1'): sliced at z = 0.200 m it spans x [-13.810, -12.930]
-    y [-6.190, -2.930], the plan draws x [-15.000, -11.740] y [-5.000, -4.120]: 1.190 m off
-    (west side 1.190 m in, ...)
+    rack_00 ('block row 1, west wall-t1'): sliced at z = 0.180 m it spans x [-13.810, -12.930]
+    y [-6.190, -2.930], the plan draws x [-15.000, -11.740] y [-5.000, -4.120]: 1.190 m off,
+    more than 0.100 m (west side 1.190 m, east side 1.190 m, south side 1.190 m, ...)
 
 Cuts are exact for boxes and meshes (the plane through the triangles); other primitives are
 cut as their bounding box (a conservative extent). Geoms in no plan box are refused when the

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import time as _clock
 from typing import Any, Mapping, Optional, Sequence, Union
 
 import mujoco
@@ -161,6 +162,8 @@ class MujocoWorld:
         mjcf: Optional[str] = None,
     ) -> None:
         self.seed = _seed(seed)
+        #: What the world was built from (a ``Layout``, or a scene dict).
+        self.layout = layout
         self.scene = _scene_of(layout, open, self.seed, bool(drift), bool(exact))
         self.open = open
         xml = build_mjcf(self.scene) if mjcf is None else mjcf
@@ -211,6 +214,9 @@ class MujocoWorld:
         self._bodies = np.array([b.body for b in self._bases])
         self._marks = np.zeros(self.model.ngeom, dtype=bool)
         self._steps = 0
+        #: Wall seconds spent so far: in ``step`` and ``observe`` altogether, in MuJoCo's
+        #: physics (``mj_step``) and in the lidars (``mj_multiRay`` and the noise).
+        self.timings = {"world": 0.0, "physics": 0.0, "lidar": 0.0}
         mujoco.mj_forward(self.model, self.data)
         self._angles = self.data.qpos[self._qpos].copy()
 
@@ -234,7 +240,10 @@ class MujocoWorld:
     def observe(self) -> list[dict]:
         """Every robot's observation now, each with a fresh scan (what the robots see before
         the first step)."""
-        return self._observations(with_scans=True)
+        started = _clock.perf_counter()
+        out = self._observations(with_scans=True)
+        self.timings["world"] += _clock.perf_counter() - started
+        return out
 
     def step(self, commands: Sequence[Mapping[str, Any]]) -> list[dict]:
         """Applies ``commands`` (``{"robot": int, "linear": m/s, "angular": rad/s}``, kept
@@ -242,9 +251,11 @@ class MujocoWorld:
         robot's observation at its end, in robot order. A malformed command (an unknown robot,
         two for one robot, a missing key, a non-finite velocity) refuses the whole step:
         nothing is applied and time does not advance."""
+        started = _clock.perf_counter()
         for i, v, w in self._check(commands):
             self._bases[i].command = (v, w)
         m, d = self.model, self.data
+        physics = 0.0
         d.ctrl[self._act] = [s for b in self._bases for s in b.wheel_speeds()]
         # The forward distance each base is asked to make in one physics step (saturated).
         want = np.array(
@@ -253,7 +264,9 @@ class MujocoWorld:
         bumped = np.zeros(len(self._bases), dtype=bool)
         for _ in range(self.physics_steps):
             before = d.xpos[self._bodies, :2].copy()
+            tick = _clock.perf_counter()
             mujoco.mj_step(m, d, nstep=SUBSTEPS)
+            physics += _clock.perf_counter() - tick
             angles = d.qpos[self._qpos]
             rolled = ((angles - self._angles) * self._radius).tolist()
             self._angles = angles
@@ -269,7 +282,10 @@ class MujocoWorld:
         for base, b in zip(self._bases, bumped):
             base.bumped = bool(b)
         self._steps += 1
-        return self._observations(with_scans=self._steps % self.steps_per_scan == 0)
+        out = self._observations(with_scans=self._steps % self.steps_per_scan == 0)
+        self.timings["physics"] += physics
+        self.timings["world"] += _clock.perf_counter() - started
+        return out
 
     def true_pose(self, robot: Union[int, str]) -> tuple[float, float, float]:
         """Ground truth: where a robot really is, ``(x, y, yaw)``. For figures, films and
@@ -357,13 +373,17 @@ class MujocoWorld:
 
     def _observations(self, with_scans: bool) -> list[dict]:
         time = self.time
+        tick = _clock.perf_counter()
+        scans = [b.lidar.scan(self.model, self.data) if with_scans else None for b in self._bases]
+        if with_scans:
+            self.timings["lidar"] += _clock.perf_counter() - tick
         return [
             {
                 "robot": i,
                 "time": time,
                 "odometry": b.odometry.pose,
                 "bumper": b.bumped,
-                "scan": b.lidar.scan(self.model, self.data) if with_scans else None,
+                "scan": scan,
             }
-            for i, b in enumerate(self._bases)
+            for i, (b, scan) in enumerate(zip(self._bases, scans))
         ]
