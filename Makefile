@@ -41,7 +41,7 @@ rust-test:
 MISSION_SEEDS ?= 5
 
 mission-test:
-	MISSION_SEEDS=$(MISSION_SEEDS) $(CARGO) test --release -p pass-through --test mission
+	MISSION_SEEDS=$(MISSION_SEEDS) $(CARGO) test --release -p pass-through --test mission --test section11
 
 # A crate outside the workspace that depends on del-plan with its default features off, as a
 # library user would: it must build, load, plan and validate the pass-through mission, and its

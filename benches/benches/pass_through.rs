@@ -20,7 +20,7 @@ use del_grid::Pose2;
 use delkit_benches::median_seconds;
 use pass_through::layout::Layout;
 use pass_through::sim::{BoxIndex, SimConfig, Simulator};
-use pass_through::slam::{surface_points, Slam, SlamConfig};
+use pass_through::slam::{Slam, SlamConfig};
 use pass_through::world::{Command, RobotId, Twist, World};
 
 /// The east scout at the t3 standoff facing into the bay: beams meet the block, the load, the
@@ -105,25 +105,13 @@ fn simulate_second(sim: &mut Simulator) -> usize {
     scans
 }
 
-/// Every robot's own SLAM, as the mission runs them: its start pose and the floor plan's solids
-/// (racks and the hall's walls) as the matcher's prior.
+/// Every robot's own SLAM, as the mission runs them ([`Slam::for_robot`]): its start pose, and
+/// the floor plan's cells and the exact faces of its racks and hall as the matcher's prior.
 fn slams(layout: &Layout, config: SlamConfig) -> Vec<Slam> {
-    let hall = layout.hall();
-    let solids = layout
-        .racks()
-        .iter()
-        .map(|r| (r.rect.min_x, r.rect.min_y, r.rect.max_x, r.rect.max_y))
-        .chain(std::iter::once((
-            hall.min_x, hall.min_y, hall.max_x, hall.max_y,
-        )));
-    let prior = surface_points(solids, 0.025);
-    layout
-        .robots()
-        .iter()
-        .map(|robot| {
-            Slam::new(*layout.geometry(), robot.start, config)
+    (0..layout.robots().len() as u32)
+        .map(|i| {
+            Slam::for_robot(layout, RobotId::new(i), config)
                 .expect("the default configuration is valid")
-                .with_prior_points(prior.clone())
         })
         .collect()
 }

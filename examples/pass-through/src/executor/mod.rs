@@ -317,7 +317,7 @@ impl Mission {
             navigation += r.time.navigation;
         }
         Timings {
-            planning_s: self.plan.millis as f64 / 1000.0,
+            planning_s: self.plan.seconds,
             slam_s: slam.as_secs_f64(),
             fusion_s: fusion.as_secs_f64(),
             mu_s: self.mu_time.as_secs_f64(),

@@ -117,6 +117,8 @@ pub struct MissionPlan {
     pub actions: Vec<MissionAction>,
     /// Milliseconds the planner took.
     pub millis: u128,
+    /// Seconds the planner took, to the microsecond (0 for a policy taken as given).
+    pub seconds: f64,
     /// AO*'s expansions.
     pub expansions: usize,
 }
@@ -154,14 +156,17 @@ impl MissionPlan {
         )
         .aostar()
         .map_err(|e| MissionError::plan(e.to_string()))?;
-        let millis = started.elapsed().as_millis();
+        let elapsed = started.elapsed();
+        let millis = elapsed.as_millis();
         let Outcome::Solved(policy) = outcome else {
             return Err(MissionError::plan(format!(
                 "strict AO* found no policy for {} / {}",
                 task.domain, task.problem
             )));
         };
-        MissionPlan::with_policy(layout, task, policy, millis, stats.expansions)
+        let mut plan = MissionPlan::with_policy(layout, task, policy, millis, stats.expansions)?;
+        plan.seconds = elapsed.as_secs_f64();
+        Ok(plan)
     }
 
     /// Takes a policy from JSON (`delkit plan --json`'s output, or a policy's own JSON) for the
@@ -227,6 +232,7 @@ impl MissionPlan {
             policy,
             actions,
             millis,
+            seconds: millis as f64 / 1000.0,
             expansions,
         })
     }

@@ -10,7 +10,7 @@ use super::timing::timed;
 use crate::knowledge::KnowledgeNode;
 use crate::layout::Layout;
 use crate::nav::{known_map, DriveStep, GlobalPlanner, NavMap, NavMapConfig, Navigator};
-use crate::slam::{surface_points, Slam, SlamConfig};
+use crate::slam::{Slam, SlamConfig};
 use crate::world::{Observation, RobotId};
 
 /// A robot standing still maps nothing new after its first scans there: like slam_toolbox's
@@ -52,18 +52,8 @@ impl RobotAgent {
     pub(crate) fn new(layout: &Layout, id: RobotId, slam: SlamConfig) -> RobotAgent {
         let spec = layout.robot(id);
         // The matcher's prior is the floor plan every robot holds (common knowledge): its
-        // rasterised cells, and the exact faces of the hall and the racks (never the loads,
-        // which are in no robot's plan).
-        let hall = layout.hall();
-        let solids = std::iter::once((hall.min_x, hall.min_y, hall.max_x, hall.max_y)).chain(
-            layout
-                .racks()
-                .iter()
-                .map(|r| (r.rect.min_x, r.rect.min_y, r.rect.max_x, r.rect.max_y)),
-        );
-        let slam = Slam::new(*layout.geometry(), spec.start, slam)
-            .and_then(|s| s.with_prior(layout.floor_plan()))
-            .map(|s| s.with_prior_points(surface_points(solids, 0.05)))
+        // rasterised cells and the exact faces of the hall and the racks.
+        let slam = Slam::for_robot(layout, id, slam)
             .unwrap_or_else(|e| unreachable!("the default SLAM on the plan's own grid: {e}"));
         RobotAgent {
             id,

@@ -13,10 +13,13 @@
 //! it is common knowledge (Section 1 of the report), and a robot that holds the plan of its
 //! building and does not localise against it drifts as the report's carrier did (Section 8). It
 //! never enters the robot's own map, so every reading of a region stays a reading of what the
-//! robot's own laser saw.
+//! robot's own laser saw. [`Slam::new`] is a bare mapper without it; [`Slam::for_robot`] (in
+//! `floor`) is the SLAM a robot of a layout runs in the mission, with the plan's cells and the
+//! exact faces of its hall and racks ([`floor_surfaces`]) as the prior.
 
 mod drift;
 mod error;
+mod floor;
 mod lookup;
 mod mapper;
 mod matcher;
@@ -26,6 +29,7 @@ pub(crate) mod synthetic;
 
 pub use drift::{face_drift, face_offset_from_hits, read_face, FaceReading, WallFace};
 pub use error::{Error, ErrorKind};
+pub use floor::{floor_surfaces, PRIOR_SPACING};
 pub use lookup::LookupTable;
 pub use mapper::{Slam, SlamConfig, SlamStats, SlamUpdate, TrackPoint};
 pub use matcher::{

@@ -10,19 +10,13 @@ use pass_through::nav::{
     NavMap, NavMapConfig, Navigator, PlanOutcome,
 };
 use pass_through::sim::Simulator;
-use pass_through::slam::{surface_points, Slam, SlamConfig};
+use pass_through::slam::{floor_surfaces, Slam, SlamConfig};
 use pass_through::world::{Command, RobotId, Twist, World};
 
-/// The floor plan's solids as exact surface points: every rack and the hall's walls.
+/// The floor plan's solids as exact surface points: every rack and the hall's walls, every
+/// 2.5 cm (denser than the mission's, as these tests have always measured).
 pub fn plan_surfaces(layout: &Layout) -> Vec<(f64, f64)> {
-    let hall = layout.hall();
-    let racks = layout
-        .racks()
-        .iter()
-        .map(|r| (r.rect.min_x, r.rect.min_y, r.rect.max_x, r.rect.max_y));
-    // The hall's walls are the box's boundary seen from inside.
-    let walls = std::iter::once((hall.min_x, hall.min_y, hall.max_x, hall.max_y));
-    surface_points(racks.chain(walls), 0.025)
+    floor_surfaces(layout, 0.025)
 }
 
 /// Robot `robot`'s SLAM: its own map on the plan's geometry, the floor plan's surfaces as the
