@@ -3,6 +3,7 @@ Table 2, the captions' timing, and a short recording of a small MuJoCo scene rea
 frame. A stand-in world (robots on mocap bodies following scripted paths) drives the recorder,
 so these tests need MuJoCo and a headless GL backend but no mission run."""
 
+import json
 import math
 import os
 import subprocess
@@ -272,6 +273,9 @@ def test_recorder_writes_a_film_whose_frames_show_the_run(task, backend, tmp_pat
     # A frame at the first capture (0.1 s), then one every 0.2 s of simulated time to 4 s.
     assert stats.frames == 21 and stats.film_s == pytest.approx(2.1)
     assert stats.bytes == path.stat().st_size > 10_000
+    written = json.loads(recorder.stats_path.read_text())
+    assert recorder.stats_path == tmp_path / "toy.json"
+    assert written["frames"] == 21 and written["total_s"] == pytest.approx(stats.total_s)
     assert stats.render_s > 0 and stats.compose_s > 0
     assert [round(t, 1) for t, _, _ in recorder.stills] == [0.6, 2.2]
     reader = imageio_ffmpeg.read_frames(str(path))

@@ -17,8 +17,9 @@ True poses are read for the picture only; nothing here is fed back to the missio
 
 from __future__ import annotations
 
+import json
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
@@ -26,7 +27,7 @@ import numpy as np
 
 from delkit.mujoco.cameras import ChaseCamera, project, top_camera
 from delkit.mujoco.captions import CaptionLog, draw_captions
-from delkit.mujoco.draw import font
+from delkit.mujoco.draw import font, printable
 from delkit.mujoco.gl import require_gl
 from delkit.mujoco.panel import KnowledgeTable, draw_panel, knowledge_table
 
@@ -83,6 +84,10 @@ class FilmStats:
     def total_s(self) -> float:
         """Seconds the recorder cost the run in all."""
         return self.render_s + self.compose_s + self.encode_s
+
+    def as_dict(self) -> Dict[str, Any]:
+        """The fields and ``total_s``, as the film's ``.json`` beside it holds them."""
+        return {**asdict(self), "total_s": self.total_s}
 
 
 class Recorder:
@@ -192,6 +197,11 @@ class Recorder:
             self._writer.send(None)
 
     @property
+    def stats_path(self) -> Optional[Path]:
+        """Where :meth:`close` writes :attr:`stats` as JSON: ``<film>.json`` beside the film."""
+        return None if self.path is None else self.path.with_suffix(".json")
+
+    @property
     def frame_interval(self) -> float:
         """Simulated seconds between two frames."""
         return self.speed / self.fps
@@ -287,13 +297,15 @@ class Recorder:
         return image
 
     def close(self) -> FilmStats:
-        """Finish the file and free the renderers; returns :attr:`stats`. Safe to call twice."""
+        """Finish the file, write :attr:`stats` to :attr:`stats_path`, free the renderers;
+        returns :attr:`stats`. Safe to call twice."""
         if self._writer is not None:
             started = time.perf_counter()
             self._writer.close()
             self.stats.encode_s += time.perf_counter() - started
             self._writer = None
             self.stats.bytes = self.path.stat().st_size
+            self.stats_path.write_text(json.dumps(self.stats.as_dict(), indent=1) + "\n")
         for renderer in (getattr(self, "_top", None), getattr(self, "_chase", None)):
             if renderer is not None:
                 renderer.close()
@@ -370,11 +382,11 @@ class Recorder:
                 draw.line([tuple(p) for p in pixels], fill=colour, width=2)
             x, y, _ = self.world.true_pose(name)
             (u, v), = to_pixels([(x, y)])
-            draw.ellipse([u - 5, v - 5, u + 5, v + 5], outline=colour, width=2)
+            draw.ellipse([u - 7, v - 7, u + 7, v + 7], outline=colour, width=2)
             draw.text((u + 8, v - 8), name, font=font(15), fill=colour, anchor="ld",
                       stroke_width=2, stroke_fill="black")
-        draw.text((10, 8), f"t = {now:6.1f} s   (film x{self.speed:g})", font=font(18),
+        draw.text((10, 8), printable(f"t = {now:6.1f} s   (film ×{self.speed:g})"), font=font(18),
                   fill="white", stroke_width=2, stroke_fill="black")
-        north = "north ->" if self._top_camera.azimuth == 180.0 else "north ^"
+        north = printable("north →" if self._top_camera.azimuth == 180.0 else "north ↑")
         draw.text((layout.top_width - 10, 8), north, font=font(15), fill="white",
                   anchor="ra", stroke_width=2, stroke_fill="black")
