@@ -18,6 +18,13 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
+from delkit.mujoco import gl as _gl
+
+# MuJoCo binds its OpenGL backend to MUJOCO_GL when it is first imported, and any module here
+# may be the first to import it: so the headless backend (EGL, else OSMesa) is chosen now,
+# with ctypes only, unless the user chose one (see delkit.mujoco.gl).
+_gl.select_backend()
+
 _EXPORTS = {
     "MujocoWorld": "delkit.mujoco.world",
     "SceneError": "delkit.mujoco.check",
