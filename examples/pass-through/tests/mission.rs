@@ -232,6 +232,8 @@ fn a_mission_stepped_by_hand_writes_the_outputs_run_world_writes() {
         "run.jsonl",
         "summary.json",
         "policy.dot",
+        "table4.txt",
+        "table5.txt",
     ]) {
         assert!(dir.path().join(file).exists(), "{file}");
     }
@@ -248,6 +250,8 @@ fn a_mission_stepped_by_hand_writes_the_outputs_run_world_writes() {
             .unwrap();
     assert_eq!(summary["leaf"], 3, "1-based, as Table 5 prints it");
     assert_eq!(summary["open"], "t2");
+    let table = std::fs::read_to_string(dir.path().join("table5.txt")).unwrap();
+    assert!(table.contains("K_carrier open(t2)"), "{table}");
     let shares = summary["time_shares"].as_object().unwrap();
     let total: f64 = shares.values().map(|v| v.as_f64().unwrap()).sum();
     assert!((total - 1.0).abs() < 1e-9, "{shares:?}");

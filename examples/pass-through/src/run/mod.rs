@@ -121,8 +121,9 @@ pub fn summarize(layout: &Layout, mission: &Mission, inputs: &RunInputs) -> RunS
 
 /// Writes a finished (or stopped) mission's outputs into `dir` (created if absent), whichever
 /// world ran it (the Rust simulator here, MuJoCo from Python): `run.jsonl` (every event, one a
-/// line), `summary.json`, `policy.dot` and the figures of [`write_figures`]. Returns the
-/// summary written.
+/// line), `summary.json`, `policy.dot`, the report's Tables 4 and 5 of this run as
+/// `table4.txt` and `table5.txt`, and the figures of [`write_figures`]. Returns the summary
+/// written.
 ///
 /// # Errors
 /// [`MissionError`] of kind `Io` naming the first file that could not be written.
@@ -146,6 +147,13 @@ pub fn write_outputs(
     let mut summary = summarize(layout, mission, inputs);
     summary.figures = write_figures(layout, inputs.open, mission, dir)
         .map_err(|e| MissionError::new(MissionErrorKind::Io, e))?;
+    for (name, text) in [
+        ("table4.txt", table_4(&summary)),
+        ("table5.txt", table_5(std::slice::from_ref(&summary))),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| io_error(&path, e))?;
+    }
     let path = dir.join("summary.json");
     let text = serde_json::to_string_pretty(&summary).map_err(|e| io_error(&path, e))?;
     std::fs::write(&path, text).map_err(|e| io_error(&path, e))?;
@@ -249,7 +257,8 @@ fn progress(
 }
 
 /// Runs the worlds named by `open` (`all` for every world of the layout, each under
-/// `out/<name>`; one name for that world under `out`).
+/// `out/<name>`, and the set's Table 5 as `out/table5.txt`; one name for that world under
+/// `out`).
 ///
 /// # Errors
 /// [`MissionError`] naming an unknown world, and as [`run_world`].
@@ -277,6 +286,11 @@ pub fn run_worlds(
             ..options.clone()
         };
         summaries.push(run_world(layout, world, &options)?);
+    }
+    if let (true, Some(dir)) = (open == "all", &options.out) {
+        // The set's Table 5 beside the worlds' directories.
+        let path = dir.join("table5.txt");
+        std::fs::write(&path, table_5(&summaries)).map_err(|e| io_error(&path, e))?;
     }
     Ok(summaries)
 }
