@@ -73,6 +73,21 @@ impl LaserScan {
         self.range_max
     }
 
+    /// The shortest valid range; shorter returns are invalid beams.
+    pub fn range_min(&self) -> f64 {
+        self.range_min
+    }
+
+    /// The direction of the first beam in the sensor frame, radians.
+    pub fn angle_min(&self) -> f64 {
+        self.angle_min
+    }
+
+    /// The angle between consecutive beams, radians.
+    pub fn angle_increment(&self) -> f64 {
+        self.angle_increment
+    }
+
     /// The direction of beam `i` in the sensor frame, radians.
     pub fn angle(&self, beam: usize) -> f64 {
         self.angle_min + beam as f64 * self.angle_increment

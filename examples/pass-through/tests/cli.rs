@@ -199,3 +199,49 @@ fn scene_lists_every_box_the_simulator_collides_with() {
         scene
     );
 }
+
+#[test]
+fn the_scene_of_one_world_holds_what_the_simulator_senses_with() {
+    let layout = Layout::report();
+    let config = pass_through::sim::SimConfig::new();
+    let t1 = layout.world_named("t1").unwrap();
+    let scene = layout.world_scene(t1, &config);
+    let sim = pass_through::sim::Simulator::new(&layout, t1, config).unwrap();
+    // Walls, racks and this world's loads are exactly the simulator's boxes.
+    assert_eq!(
+        scene.walls.len() + scene.racks.len() + scene.loads.len(),
+        sim.boxes().boxes().len()
+    );
+    let loads: Vec<&str> = scene
+        .loads
+        .iter()
+        .map(|b| b.corners.name.as_str())
+        .collect();
+    assert_eq!(loads, ["t2", "t3"]);
+    for b in scene.racks.iter().chain(&scene.loads) {
+        let [x0, y0] = b.corners.min;
+        let [x1, y1] = b.corners.max;
+        assert!(
+            (b.centre[0] - 0.5 * (x0 + x1)).abs() < 1e-12 && (b.size[1] - (y1 - y0)).abs() < 1e-12
+        );
+    }
+    assert_eq!(scene.lidar.height, 0.18);
+    assert_eq!(scene.lidar.range_sigma, config.lidar_noise().range_sigma);
+    assert_eq!(scene.control_period, 0.05);
+    assert!((scene.physics_step - 0.01).abs() < 1e-12);
+    assert_eq!(
+        scene.robots[2].odometry.wheel_base,
+        layout.robots()[2].wheel_base
+    );
+    let (code, stdout, _) = pass_through(&["scene", "--out", "-", "--open", "t1"]);
+    assert_eq!(code, 0);
+    // Both read back from text: serde_json's parser may round a float's last digit.
+    let text = serde_json::to_string(&scene).unwrap();
+    assert_eq!(
+        serde_json::from_str::<serde_json::Value>(&stdout).unwrap(),
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()
+    );
+    let (code, _, stderr) = pass_through(&["scene", "--out", "-", "--open", "t9"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("no world `t9`"), "{stderr}");
+}

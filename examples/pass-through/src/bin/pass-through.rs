@@ -83,6 +83,10 @@ enum Command {
         /// The layout file (default: the report's floor, embedded).
         #[arg(long)]
         layout: Option<PathBuf>,
+        /// Writes only this world (by its open bay), with the sensors' noise, the periods and
+        /// the odometry models a physics engine needs to reproduce the simulator.
+        #[arg(long)]
+        open: Option<String>,
     },
 }
 
@@ -110,7 +114,7 @@ fn main() -> ExitCode {
             quiet,
             drift,
         } => run(&open, out, seed, layout.as_deref(), quiet, drift),
-        Command::Scene { out, layout } => scene(&out, layout.as_deref()),
+        Command::Scene { out, layout, open } => scene(&out, layout.as_deref(), open.as_deref()),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -147,8 +151,18 @@ fn check(path: Option<&Path>) -> Result<(), String> {
     }
 }
 
-fn scene(out: &Path, path: Option<&Path>) -> Result<(), String> {
-    let json = load(path)?.scene_json();
+fn scene(out: &Path, path: Option<&Path>, open: Option<&str>) -> Result<(), String> {
+    let layout = load(path)?;
+    let json = match open {
+        None => layout.scene_json(),
+        Some(name) => {
+            let world = layout
+                .world_named(name)
+                .map_err(|e| format!("--open: {e}"))?;
+            let scene = layout.world_scene(world, &pass_through::sim::SimConfig::new());
+            serde_json::to_string_pretty(&scene).map_err(|e| e.to_string())?
+        }
+    };
     if out == Path::new("-") {
         println!("{json}");
         return Ok(());

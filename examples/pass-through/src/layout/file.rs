@@ -95,6 +95,7 @@ pub(crate) struct LidarFile {
     pub range_min: Number,
     pub range_max: Number,
     pub rate_hz: Number,
+    pub height: Option<Number>,
 }
 
 #[derive(Debug, Deserialize)]

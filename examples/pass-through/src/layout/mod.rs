@@ -38,7 +38,10 @@ use crate::world::RobotId;
 pub use error::{LayoutError, LayoutErrorKind};
 pub use plan::{cells_of, FloorPlan, Obstacle, ObstacleKind, TrueWorld};
 pub use rect::Rect;
-pub use scene::{Scene, SceneBox, SceneGrid, SceneLidar, SceneRobot, SceneWorld};
+pub use scene::{
+    Scene, SceneBox, SceneGrid, SceneLidar, SceneOdometry, SceneRobot, SceneWorld, WorldBox,
+    WorldLidar, WorldRobot, WorldScene,
+};
 
 /// The report's layout file, embedded.
 pub const REPORT_LAYOUT: &str = include_str!("../../layout/warehouse.toml");
@@ -133,7 +136,15 @@ pub struct LidarSpec {
     pub range_max: f64,
     /// Scans per second.
     pub rate_hz: f64,
+    /// The height of the scan plane above the floor, metres: where a 3-D scene (MuJoCo) casts
+    /// the beams and where its solids are sliced to check them against the plan. The planar
+    /// simulator ignores it.
+    pub height: f64,
 }
+
+/// The scan plane's height when the layout file does not give `lidar.height`: an LDS-01 on a
+/// TurtleBot-class base, 0.18 m above the floor.
+pub const DEFAULT_LASER_HEIGHT: f64 = 0.18;
 
 /// The load that closes a bay in the worlds where that bay is not open.
 #[derive(Clone, Copy, Debug, PartialEq)]

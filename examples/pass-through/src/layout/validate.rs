@@ -562,11 +562,16 @@ fn lidar(c: &Checker<'_>, file: &LayoutFile) -> Result<LidarSpec> {
         ));
     }
     let rate_hz = c.number("lidar.rate_hz", &f.rate_hz, Rule::Positive)?;
+    let height = match &f.height {
+        Some(h) => c.number("lidar.height", h, Rule::Positive)?,
+        None => super::DEFAULT_LASER_HEIGHT,
+    };
     Ok(LidarSpec {
         beams,
         range_min,
         range_max,
         rate_hz,
+        height,
     })
 }
 

@@ -169,10 +169,7 @@ pub fn run_world(
     let mut sim_config = SimConfig::new().with_seed(options.seed);
     let mut mission_config = options.mission;
     if options.drift {
-        sim_config = sim_config.with_odometry_noise(OdometryNoise {
-            yaw_bias: 0.001,
-            ..OdometryNoise::default()
-        });
+        sim_config = sim_config.with_odometry_noise(OdometryNoise::drifted());
         mission_config = mission_config.with_carrier_drift();
     }
     let mut world = Simulator::new(layout, open, sim_config)

@@ -57,6 +57,18 @@ impl OdometryNoise {
     };
 }
 
+impl OdometryNoise {
+    /// The report's drifted odometry (Section 8): the default noise with the wheels 0.1 %
+    /// apart, so that the carrier's heading drifts 2.5 mrad per metre (`pass-through run
+    /// --drift`).
+    pub fn drifted() -> OdometryNoise {
+        OdometryNoise {
+            yaw_bias: 0.001,
+            ..OdometryNoise::default()
+        }
+    }
+}
+
 impl Default for OdometryNoise {
     /// 2 mm per √m on each wheel, a 0.5 % scale error and a 0.05 % difference between the
     /// wheels: the carrier (0.4 m wheel base) drifts 1.25 mrad per metre, 4.3° over the 60 m
