@@ -14,6 +14,9 @@
 //! | a name the task, state or domain does not have | `delkit.UnknownNameError(ValueError)` |
 //! | a value of the wrong Python or numpy type | `TypeError` |
 //! | a value of the right type that is out of range or of the wrong shape | `ValueError` |
+//! | a layout file that does not parse or check, an unknown world | `delkit.LayoutError(ValueError)` with `file`, `line`, `column`, `field` |
+//! | a simulator configuration or a world step refused | `ValueError` |
+//! | a Python exception raised while reading an argument | itself, unchanged |
 //! | a panic inside Rust (a bug) | `delkit.InternalError(RuntimeError)` |
 
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyTypeError, PyValueError};
@@ -49,6 +52,14 @@ pyo3::create_exception!(
     UnknownNameError,
     PyValueError,
     "A name (action, event, agent, atom, source, region) that the task, state or map does not have."
+);
+pyo3::create_exception!(
+    delkit,
+    LayoutError,
+    PyValueError,
+    "A warehouse layout file that does not parse or check, or a world it does not have. `file` \
+     (None for the embedded layout), `line` and `column` (1-based, None when unknown) locate the \
+     fault, `field` names the TOML field (`bay[1].width`; empty when no one field is at fault)."
 );
 pyo3::create_exception!(
     delkit,
@@ -96,6 +107,22 @@ pub enum Error {
     Type(String),
     /// An argument of the right type with a wrong value or shape.
     Value(String),
+    /// A layout refused, or a world it does not have.
+    Layout {
+        /// What is wrong, with its place (`file:line:col: field: message`).
+        message: String,
+        /// The file, when the layout came from one.
+        file: Option<String>,
+        /// The 1-based line, when known.
+        line: Option<usize>,
+        /// The 1-based column, when known.
+        column: Option<usize>,
+        /// The TOML field at fault (empty when none is).
+        field: String,
+    },
+    /// A Python exception raised while an argument was read (by its own `__float__`, say):
+    /// passed on as it is.
+    Python(PyErr),
     /// A panic caught at the boundary.
     Panic(String),
 }
@@ -157,6 +184,19 @@ impl Error {
                 message: prefix(message),
             },
             Error::Grid(m) => Error::Grid(prefix(m)),
+            Error::Layout {
+                message,
+                file,
+                line,
+                column,
+                field,
+            } => Error::Layout {
+                message: prefix(message),
+                file,
+                line,
+                column,
+                field,
+            },
             Error::UnknownName(m) => Error::UnknownName(prefix(m)),
             Error::Type(m) => Error::Type(prefix(m)),
             Error::Value(m) => Error::Value(prefix(m)),
@@ -218,6 +258,37 @@ impl From<Error> for PyErr {
                 with_attributes(py, PlanningError::new_err(message), &[("reason", reason)])
             }
             Error::Grid(message) => GridError::new_err(message),
+            Error::Layout {
+                message,
+                file,
+                line,
+                column,
+                field,
+            } => {
+                let to_object = |v: Option<usize>| match v {
+                    Some(v) => v
+                        .into_pyobject(py)
+                        .map_or_else(|_| py.None(), |o| o.into_any().unbind()),
+                    None => py.None(),
+                };
+                let text = |t: Option<String>| match t {
+                    Some(t) => t
+                        .into_pyobject(py)
+                        .map_or_else(|_| py.None(), |o| o.into_any().unbind()),
+                    None => py.None(),
+                };
+                with_attributes(
+                    py,
+                    LayoutError::new_err(message),
+                    &[
+                        ("file", text(file)),
+                        ("line", to_object(line)),
+                        ("column", to_object(column)),
+                        ("field", text(Some(field))),
+                    ],
+                )
+            }
+            Error::Python(err) => err,
             Error::Io { path, source } => {
                 // Rust appends " (os error N)" to the system's message; Python shows the
                 // number itself.
@@ -228,6 +299,7 @@ impl From<Error> for PyErr {
                 // (FileNotFoundError, PermissionError, IsADirectoryError …) by itself.
                 match source.raw_os_error() {
                     Some(errno) => PyOSError::new_err((errno, message, filename)),
+                    None if filename.is_empty() => PyOSError::new_err(message),
                     None => PyOSError::new_err(format!("{filename}: {message}")),
                 }
             }
@@ -238,6 +310,55 @@ impl From<Error> for PyErr {
                 "delkit panicked (a bug; please report it with the call that caused it): {message}"
             )),
         })
+    }
+}
+
+impl From<PyErr> for Error {
+    fn from(e: PyErr) -> Self {
+        Error::Python(e)
+    }
+}
+
+impl Error {
+    /// A refused layout; `file` is the path it was read from (None for the embedded one).
+    pub fn layout(e: &pass_through::layout::LayoutError, file: Option<&Path>) -> Self {
+        Error::Layout {
+            message: e.to_string(),
+            file: file.map(|p| p.display().to_string()),
+            line: e.line(),
+            column: e.column(),
+            field: e.field().to_owned(),
+        }
+    }
+}
+
+impl From<pass_through::executor::MissionError> for Error {
+    fn from(e: pass_through::executor::MissionError) -> Self {
+        use pass_through::executor::MissionErrorKind;
+        match e.kind() {
+            MissionErrorKind::Plan => Error::Planning {
+                reason: "unsolvable",
+                message: format!("the mission cannot be planned: {e}"),
+            },
+            // The writer names the file in its message; there is no errno to pick a subclass by.
+            MissionErrorKind::Io => Error::Io {
+                path: PathBuf::new(),
+                source: std::io::Error::other(e.to_string()),
+            },
+            _ => Error::Value(e.to_string()),
+        }
+    }
+}
+
+impl From<pass_through::sim::SimError> for Error {
+    fn from(e: pass_through::sim::SimError) -> Self {
+        Error::Value(format!("simulator: {e}"))
+    }
+}
+
+impl From<pass_through::world::WorldError> for Error {
+    fn from(e: pass_through::world::WorldError) -> Self {
+        Error::Value(format!("the world refused the step: {e}"))
     }
 }
 

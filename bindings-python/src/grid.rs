@@ -328,6 +328,11 @@ pub struct KnowledgeMap {
 }
 
 impl KnowledgeMap {
+    /// A copy of a Rust knowledge map (a mission robot's), for Python to read and change.
+    pub(crate) fn from_rust(inner: RustKnowledgeMap) -> Self {
+        Self { inner }
+    }
+
     fn source(&self, source: &Bound<'_, PyAny>) -> Result<SourceId> {
         if let Ok(name) = source.extract::<String>() {
             return self.inner.source_id(&name).ok_or_else(|| {

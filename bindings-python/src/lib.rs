@@ -1,5 +1,6 @@
 //! The native module `delkit._lib`: thin wrappers over del-core, del-plan, del-mu and
-//! del-grid, imported by the pure-Python package `delkit`.
+//! del-grid, and over the warehouse mission of `examples/pass-through` (`warehouse`), imported
+//! by the pure-Python package `delkit`.
 //!
 //! Each file binds one concept; the Rust errors of every call become Python exceptions in
 //! `error` alone, and long calls release the GIL through `guard`.
@@ -9,12 +10,14 @@ mod display;
 mod error;
 mod grid;
 mod guard;
+mod json;
 mod loader;
 mod mu;
 mod plan;
 mod state;
 mod steps;
 mod table;
+mod warehouse;
 
 use pyo3::prelude::*;
 
@@ -39,6 +42,7 @@ fn delkit_lib(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PlanningError", py.get_type::<error::PlanningError>())?;
     m.add("GridError", py.get_type::<error::GridError>())?;
     m.add("UnknownNameError", py.get_type::<error::UnknownNameError>())?;
+    m.add("LayoutError", py.get_type::<error::LayoutError>())?;
     m.add("InternalError", py.get_type::<error::InternalError>())?;
     m.add_function(wrap_pyfunction!(plan::load, m)?)?;
     m.add_function(wrap_pyfunction!(plan::load_ground_json, m)?)?;
@@ -58,6 +62,7 @@ fn delkit_lib(m: &Bound<'_, PyModule>) -> PyResult<()> {
     grid.add_class::<grid::Reading>()?;
     grid.add_class::<grid::KnowledgeMap>()?;
     m.add_submodule(&grid)?;
+    m.add_submodule(&warehouse::module(py)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -404,6 +404,17 @@ pub struct Policy {
     strategy: &'static str,
 }
 
+impl Policy {
+    /// A policy planned elsewhere (the warehouse mission's), with its search's counters.
+    pub(crate) fn from_rust(inner: RustPolicy, stats: Stats, strategy: &'static str) -> Self {
+        Self {
+            inner,
+            stats,
+            strategy,
+        }
+    }
+}
+
 #[pymethods]
 impl Policy {
     /// The number of action nodes.

@@ -9,6 +9,7 @@ import delkit
 REPO = Path(__file__).resolve().parents[2]
 EPDDL = REPO / "examples" / "pass-through" / "epddl"
 SHARED = REPO.parent / "shared"
+LAYOUT = REPO / "examples" / "pass-through" / "layout" / "warehouse.toml"
 
 
 @pytest.fixture(scope="session")

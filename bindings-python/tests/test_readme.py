@@ -23,3 +23,5 @@ def test_readme_quickstart_runs(capsys):
         os.chdir(here)
     printed = capsys.readouterr().out
     assert "cross_carrier_t2 1 1 ['t2'] ['t2']" in printed
+    assert "K_carrier open(t2)" in printed and "9 nodes, 3 leaves, depth 5" in printed
+    assert "'bay': 't2'" in printed

@@ -33,8 +33,9 @@ def test_stubs_match_the_module():
     check(stub_names("_lib.pyi"), delkit._lib)
     check(stub_names("mu.pyi"), delkit.mu)
     check(stub_names("grid.pyi"), delkit.grid)
+    check(stub_names("warehouse.pyi"), delkit.warehouse)
     public = {n for n in dir(delkit._lib) if not n.startswith("__")}
-    stubbed = set(stub_names("_lib.pyi")) | {"mu", "grid"}
+    stubbed = set(stub_names("_lib.pyi")) | {"mu", "grid", "warehouse"}
     assert public <= stubbed, f"not in the stubs: {public - stubbed}"
 
 

@@ -3,7 +3,9 @@
 The Python face of delkit's Rust crates: EPDDL tasks, epistemic states and product update,
 planning (AO*, BFS, A*, greedy) and plan validation under strict semantics, mu-calculus
 fixed points over grid cells x worlds (``delkit.mu``), occupancy grids with provenance
-(``delkit.grid``), and plot helpers (``delkit.plot``, needs ``delkit[plot]``).
+(``delkit.grid``), the report's warehouse mission (``delkit.warehouse``: the layout, the Rust
+simulator, the executor and ``run``; ``delkit.mujoco`` for the MuJoCo world), and plot helpers
+(``delkit.plot``, needs ``delkit[plot]``).
 
 Long calls (loading, planning, validation, mu evaluation, map I/O) release the GIL.
 """
@@ -11,6 +13,7 @@ Long calls (loading, planning, validation, mu evaluation, map I/O) release the G
 from delkit._lib import (
     GridError,
     InternalError,
+    LayoutError,
     ParseError,
     PlanningError,
     Policy,
@@ -22,11 +25,12 @@ from delkit._lib import (
     load,
     load_ground_json,
 )
-from delkit import grid, mu
+from delkit import grid, mu, warehouse
 
 __all__ = [
     "GridError",
     "InternalError",
+    "LayoutError",
     "ParseError",
     "PlanningError",
     "Policy",
@@ -39,4 +43,5 @@ __all__ = [
     "grid",
     "load_ground_json",
     "mu",
+    "warehouse",
 ]

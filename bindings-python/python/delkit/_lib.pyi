@@ -1,5 +1,5 @@
 """Type stubs of the native module ``delkit._lib`` (its classes are re-exported by ``delkit``,
-``delkit.mu`` and ``delkit.grid``)."""
+``delkit.mu``, ``delkit.grid`` and ``delkit.warehouse``)."""
 
 import os
 import types
@@ -11,6 +11,7 @@ Step = Union[str, Tuple[str, Optional[str]]]
 __version__: str
 mu: types.ModuleType
 grid: types.ModuleType
+warehouse: types.ModuleType
 
 class ParseError(ValueError):
     file: Optional[str]
@@ -23,6 +24,12 @@ class PlanningError(RuntimeError):
 
 class GridError(ValueError): ...
 class UnknownNameError(ValueError): ...
+class LayoutError(ValueError):
+    file: Optional[str]
+    line: Optional[int]
+    column: Optional[int]
+    field: str
+
 class InternalError(RuntimeError): ...
 
 def load(domain: PathLike, problem: PathLike, libraries: Sequence[PathLike] = ...) -> Task: ...
