@@ -99,24 +99,28 @@ def test_the_file_reads_as_the_embedded_layout(layout):
 
 def test_the_scene_of_one_world(layout):
     scene = layout.scene("t2")
-    assert scene["open"] == "t2"
+    assert scene["open"] == "t2" and scene["seed"] == 0
     assert sorted(load["name"] for load in scene["loads"]) == ["t1", "t3"]
-    assert len(scene["walls"]) == 4 and len(scene["racks"]) > 10
-    for box in scene["walls"] + scene["racks"] + scene["loads"] + [scene["dock"]]:
+    kinds = [box["kind"] for box in scene["solids"]]
+    assert kinds.count("wall") == 4 and kinds.count("rack") == 4 * 4 + 2 * 11
+    for box in scene["solids"] + scene["loads"] + [scene["dock"]]:
         (x0, y0), (x1, y1) = box["min"], box["max"]
-        assert box["centre"] == pytest.approx([(x0 + x1) / 2, (y0 + y1) / 2])
-        assert box["size"] == pytest.approx([x1 - x0, y1 - y0]) and box["yaw"] == 0.0
+        assert x0 < x1 and y0 < y1
     lidar = scene["lidar"]
     assert (lidar["beams"], lidar["range_max"], lidar["rate_hz"]) == (360, 3.5, 10.0)
-    assert lidar["height"] == 0.18 and lidar["range_sigma"] > 0 and 0 < lidar["dropout"] < 1
-    assert scene["control_period"] == pytest.approx(0.05)
-    assert scene["physics_step"] == pytest.approx(0.01)
+    assert 0 < lidar["height"] < scene["heights"]["load"]
+    assert lidar["range_sigma"] > 0 and 0 < lidar["dropout"] < 1
+    assert scene["sim"]["control_period"] == pytest.approx(0.05)
+    assert scene["sim"]["physics_step"] == pytest.approx(0.01)
     assert [r["name"] for r in scene["robots"]] == ["west", "east", "carrier"]
+    # `odometry` is the model of the run asked for: default, drifted (Section 8) or none.
     plain = scene["robots"][2]["odometry"]
     drifted = layout.scene("t2", drift=True)["robots"][2]["odometry"]
     exact = layout.scene("t2", exact=True)
     assert drifted["yaw_bias"] == 2 * plain["yaw_bias"] == 0.001
-    assert exact["lidar"]["range_sigma"] == 0 and exact["robots"][0]["odometry"]["wheel_sigma"] == 0
+    assert drifted == scene["robots"][2]["odometry_drift"]
+    assert exact["lidar"]["range_sigma"] == 0 and exact["lidar"]["dropout"] == 0
+    assert exact["robots"][0]["odometry"] == {"wheel_sigma": 0.0, "scale_bias": 0.0, "yaw_bias": 0.0}
     assert layout.scene("t1")["loads"] != scene["loads"]
 
 
@@ -357,7 +361,7 @@ def test_robots_by_index_or_name(layout):
 def test_the_world_describes_itself(layout):
     world = wh.RustWorld(layout, "t3", seed=4)
     assert (world.open, world.seed, world.robots, world.time) == ("t3", 4, 3, 0.0)
-    assert world.scene == layout.scene("t3")
+    assert world.scene == layout.scene("t3", seed=4)
     assert repr(world) == 'RustWorld(Layout.default(), open="t3", seed=4, time=0.00)'
     observations = world.observe()
     assert [o["robot"] for o in observations] == [0, 1, 2]

@@ -170,13 +170,15 @@ impl Layout {
             .collect()
     }
 
-    /// The world `world` (its open bay's name) as a physics engine builds it, a dict: `open`,
-    /// `hall`, `walls`, `racks`, `loads` (this world's), `bays`, `dock` (boxes with `kind`,
-    /// `name`, `min`, `max`, `centre`, `size`, `yaw`), `grid`, `robots` (each with its
-    /// `odometry` error model), `lidar` (`beams`, `range_min`, `range_max`, `rate_hz`, `height`,
-    /// `range_sigma`, `dropout`), `control_period` and `physics_step`: what
-    /// `pass-through scene --open WORLD` writes. `drift=True` gives the odometry of the report's
-    /// Section 8 (`run(drift=True)`), `exact=True` noiseless sensors.
+    /// The world `world` (its open bay's name) as a physics engine builds it, a dict: what
+    /// `pass-through scene --open WORLD` writes (`open`, `loads` of this world, `hall`, `grid`,
+    /// `solids` (walls and racks), `bays`, `dock` as boxes with `kind`, `name`, `min`, `max`;
+    /// `heights`; `robots`, each with its `odometry` drift model; `lidar` with `beams`,
+    /// `range_min`, `range_max`, `rate_hz`, `range_sigma`, `dropout`, `height`; `sim` with
+    /// `control_period` and `physics_step`), with the noise of the run asked for: `drift=True`
+    /// gives each robot the drifted odometry of the report's Section 8 (`run(drift=True)`),
+    /// `exact=True` noiseless sensors (`RustWorld(exact=True)`). `seed` is recorded as
+    /// `seed`.
     #[pyo3(signature = (world, *, seed = 0, drift = false, exact = false))]
     fn scene<'py>(
         &self,
@@ -187,10 +189,8 @@ impl Layout {
         exact: bool,
     ) -> Result<Bound<'py, PyAny>> {
         let open = self.world(world)?;
-        let scene = self
-            .inner
-            .world_scene(open, &sim_config(seed, drift, exact));
-        Ok(json::serialize(py, &scene)?)
+        let value = scene_value(&self.inner, open, &sim_config(seed, drift, exact))?;
+        Ok(json::to_python(py, &value)?)
     }
 
     /// The floor checks of the report's Section 9, run on this layout (slow: a μ fixed point
@@ -218,6 +218,35 @@ impl Layout {
             None => "Layout.default()".to_owned(),
         }
     }
+}
+
+/// The scene of world `open` (`Layout::scene_for`) with the sensors and odometry of `config`:
+/// the odometry model every robot's `odometry` names is the one the run uses, and the lidar's
+/// noise is the run's, so that a second world built from it senses as the `RustWorld` of the
+/// same arguments does.
+pub(crate) fn scene_value(
+    layout: &RustLayout,
+    open: BayId,
+    config: &SimConfig,
+) -> Result<serde_json::Value> {
+    let mut value = serde_json::to_value(layout.scene_for(open))
+        .map_err(|e| Error::Value(format!("scene: {e}")))?;
+    let odometry = config.odometry_noise();
+    let model = serde_json::json!({
+        "wheel_sigma": odometry.wheel_sigma,
+        "scale_bias": odometry.scale_bias,
+        "yaw_bias": odometry.yaw_bias,
+    });
+    if let Some(robots) = value.get_mut("robots").and_then(|r| r.as_array_mut()) {
+        for robot in robots {
+            robot["odometry"] = model.clone();
+        }
+    }
+    let noise = config.lidar_noise();
+    value["lidar"]["range_sigma"] = noise.range_sigma.into();
+    value["lidar"]["dropout"] = noise.dropout.into();
+    value["seed"] = config.seed().into();
+    Ok(value)
 }
 
 fn display(path: &Path) -> String {

@@ -3,7 +3,7 @@
 //! between steps: the epistemic state, each robot's maps and pose estimate, the events, the
 //! knowledge table of the report's Figure 7.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use del_core::{Formula, Group};
 use del_plan::ground_task::GroundTask;
@@ -30,7 +30,10 @@ use crate::state::{satisfies, State};
 #[pyclass(module = "delkit.warehouse")]
 #[derive(Debug)]
 pub struct Mission {
-    inner: RustMission,
+    /// Behind a mutex because a Python object may be shared between threads and the executor
+    /// is `Send` but not `Sync` (its planners keep counters in cells); every method holds the
+    /// lock for its own duration only.
+    inner: Mutex<RustMission>,
     layout: Layout,
     task: Arc<GroundTask>,
     steps: u64,
@@ -38,6 +41,13 @@ pub struct Mission {
 }
 
 impl Mission {
+    /// The executor, for a method that reads it (a panic inside an earlier call leaves the
+    /// mutex poisoned, not the executor inconsistent: the panic is raised as InternalError and
+    /// the mission can still be read).
+    fn mission(&self) -> MutexGuard<'_, RustMission> {
+        self.inner.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
     /// What the caller knows that the mission does not: the world's open bay and seed.
     fn inputs(&self, wall_s: f64, open: Option<&str>, seed: Option<u64>) -> Result<RunInputs> {
         if !(wall_s.is_finite() && wall_s >= 0.0) {
@@ -90,7 +100,7 @@ impl Mission {
         let inner = detached(py, move || Ok(RustMission::new(&rust_layout, config)?))?;
         let task = Arc::new(inner.state().task().clone());
         Ok(Mission {
-            inner,
+            inner: Mutex::new(inner),
             layout: layout.clone(),
             task,
             steps: 0,
@@ -108,7 +118,7 @@ impl Mission {
         observations: &Bound<'py, PyAny>,
     ) -> Result<Bound<'py, PyList>> {
         let observations = interface::observations(observations, self.layout.inner.robots().len())?;
-        let inner = &mut self.inner;
+        let inner = self.inner.get_mut().unwrap_or_else(PoisonError::into_inner);
         let commands = detached(py, move || Ok(inner.step(&observations)))?;
         self.steps += 1;
         interface::command_list(py, &commands)
@@ -117,7 +127,7 @@ impl Mission {
     /// Whether the mission has ended (goal reached, failed, or past its time limit).
     #[getter]
     fn finished(&self) -> bool {
-        self.inner.finish().is_some()
+        self.mission().finish().is_some()
     }
 
     /// How the mission ended (`reached_goal`, `crossed_bay`, `route_m`, `sim_s`,
@@ -125,7 +135,7 @@ impl Mission {
     /// None while it runs.
     #[getter]
     fn finish<'py>(&self, py: Python<'py>) -> Result<Option<Bound<'py, PyAny>>> {
-        Ok(match self.inner.finish() {
+        Ok(match self.mission().finish() {
             Some(f) => Some(json::serialize(py, f)?),
             None => None,
         })
@@ -146,8 +156,8 @@ impl Mission {
     /// The epistemic state now, as a `delkit.State` of the mission's task.
     #[getter]
     fn state(&self) -> State {
-        let path: Vec<String> = self
-            .inner
+        let mission = self.mission();
+        let path: Vec<String> = mission
             .path()
             .iter()
             .map(|(action, event)| match event {
@@ -162,7 +172,7 @@ impl Mission {
         };
         State::new(
             Arc::clone(&self.task),
-            self.inner.state().model().clone(),
+            mission.state().model().clone(),
             label,
         )
     }
@@ -170,7 +180,8 @@ impl Mission {
     /// The policy the mission runs, as a `delkit.Policy`.
     #[getter]
     fn policy(&self) -> crate::plan::Policy {
-        let plan = self.inner.plan();
+        let mission = self.mission();
+        let plan = mission.plan();
         let stats = del_plan::search::Stats {
             expansions: plan.expansions,
             millis: plan.millis,
@@ -184,7 +195,7 @@ impl Mission {
     fn knowledge_map(&self, robot: &Bound<'_, PyAny>) -> Result<KnowledgeMap> {
         let id = self.robot(robot)?;
         Ok(KnowledgeMap::from_rust(
-            self.inner.knowledge(id).knowledge().clone(),
+            self.mission().knowledge(id).knowledge().clone(),
         ))
     }
 
@@ -193,14 +204,14 @@ impl Mission {
     fn own_map(&self, robot: &Bound<'_, PyAny>) -> Result<OccupancyGrid> {
         let id = self.robot(robot)?;
         Ok(OccupancyGrid {
-            inner: self.inner.knowledge(id).own().clone(),
+            inner: self.mission().knowledge(id).own().clone(),
         })
     }
 
     /// A robot's own pose estimate (x, y, yaw): its SLAM's, from its odometry and scans.
     fn pose(&self, robot: &Bound<'_, PyAny>) -> Result<(f64, f64, f64)> {
         let id = self.robot(robot)?;
-        let p = self.inner.pose(id);
+        let p = self.mission().pose(id);
         Ok((p.x, p.y, p.yaw))
     }
 
@@ -208,7 +219,7 @@ impl Mission {
     fn track(&self, robot: &Bound<'_, PyAny>) -> Result<Vec<(f64, f64, f64)>> {
         let id = self.robot(robot)?;
         Ok(self
-            .inner
+            .mission()
             .track(id)
             .iter()
             .map(|t| (t.pose.x, t.pose.y, t.pose.yaw))
@@ -219,6 +230,8 @@ impl Mission {
     /// (`time`, `robot`, `action`, `kind`, `message`, `worlds`, `designated`, `data`).
     fn take_events<'py>(&mut self, py: Python<'py>) -> Result<Vec<Bound<'py, PyAny>>> {
         self.inner
+            .get_mut()
+            .unwrap_or_else(PoisonError::into_inner)
             .take_events()
             .iter()
             .map(|e| Ok(json::serialize(py, e)?))
@@ -227,7 +240,7 @@ impl Mission {
 
     /// Every event logged so far (what `run.jsonl` holds), as dicts.
     fn events<'py>(&self, py: Python<'py>) -> Result<Vec<Bound<'py, PyAny>>> {
-        self.inner
+        self.mission()
             .events()
             .iter()
             .map(|e| Ok(json::serialize(py, e)?))
@@ -236,7 +249,7 @@ impl Mission {
 
     /// Table 4 as the run reported it so far: dicts with `action`, `reported`, `model_after`.
     fn table<'py>(&self, py: Python<'py>) -> Result<Vec<Bound<'py, PyAny>>> {
-        self.inner
+        self.mission()
             .table()
             .iter()
             .map(|r| Ok(json::serialize(py, r)?))
@@ -248,7 +261,8 @@ impl Mission {
     /// scouts know it distributedly?), each in strict semantics.
     fn knowledge_rows<'py>(&self, py: Python<'py>) -> Result<Vec<Bound<'py, PyDict>>> {
         let vocab = &self.task.vocab;
-        let model = self.inner.state().model();
+        let mission = self.mission();
+        let model = mission.state().model();
         let robots = self.layout.inner.robots();
         let agent = |name: &str| {
             vocab
@@ -295,13 +309,16 @@ impl Mission {
     /// Ends a mission that has not ended (its world failed, the caller gave up): it finishes
     /// with `reached_goal: False` and `reason`. No effect on an ended mission.
     fn stop(&mut self, reason: &str) {
-        self.inner.stop(reason);
+        self.inner
+            .get_mut()
+            .unwrap_or_else(PoisonError::into_inner)
+            .stop(reason);
     }
 
     /// Simulated seconds of the latest observation the mission was given.
     #[getter]
     fn time(&self) -> f64 {
-        self.inner.now()
+        self.mission().now()
     }
 
     /// The summary of the mission as it stands (the fields of `summary.json`): its finish, or
@@ -317,7 +334,7 @@ impl Mission {
         seed: Option<u64>,
     ) -> Result<Bound<'py, PyAny>> {
         let inputs = self.inputs(wall_s, open, seed)?;
-        let summary = summarize(&self.layout.inner, &self.inner, &inputs);
+        let summary = summarize(&self.layout.inner, &self.mission(), &inputs);
         Ok(json::serialize(py, &summary)?)
     }
 
@@ -336,13 +353,14 @@ impl Mission {
         let inputs = self.inputs(wall_s, open, seed)?;
         let (layout, mission) = (&self.layout.inner, &self.inner);
         let summary = detached(py, || {
-            Ok(write_outputs(&out_dir, layout, mission, &inputs)?)
+            let mission = mission.lock().unwrap_or_else(PoisonError::into_inner);
+            Ok(write_outputs(&out_dir, layout, &mission, &inputs)?)
         })?;
         Ok(json::serialize(py, &summary)?)
     }
 
     fn __repr__(&self) -> String {
-        let status = match self.inner.finish() {
+        let status = match self.mission().finish() {
             None => "running".to_owned(),
             Some(f) if f.reached_goal => "reached the goal".to_owned(),
             Some(f) => format!("ended: {}", f.reason.as_deref().unwrap_or("?")),

@@ -91,11 +91,8 @@ impl RustWorld {
     /// noise): what a figure or a film draws.
     #[getter]
     fn scene<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyAny>> {
-        let scene = self
-            .layout
-            .inner
-            .world_scene(self.world, self.inner.config());
-        Ok(json::serialize(py, &scene)?)
+        let value = super::layout::scene_value(&self.layout.inner, self.world, self.inner.config())?;
+        Ok(json::to_python(py, &value)?)
     }
 
     /// The layout the world was built from.

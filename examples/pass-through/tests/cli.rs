@@ -198,50 +198,142 @@ fn scene_lists_every_box_the_simulator_collides_with() {
         serde_json::from_str::<serde_json::Value>(&stdout).unwrap(),
         scene
     );
+    // The scene's own world is the default one; its loads are that world's entry.
+    assert_eq!(scene["open"], "t2");
+    assert_eq!(scene["loads"], worlds[1]["loads"]);
+    // The simulator's steps and noise, as the simulator's defaults hold them.
+    let config = pass_through::sim::SimConfig::new();
+    assert_eq!(scene["sim"]["control_period"], config.control_period());
+    assert_eq!(scene["sim"]["physics_step"], config.physics_step());
+    assert_eq!(
+        scene["lidar"]["range_sigma"],
+        config.lidar_noise().range_sigma
+    );
+    assert_eq!(scene["lidar"]["dropout"], config.lidar_noise().dropout);
+    let carrier = &scene["robots"][2];
+    assert_eq!(
+        carrier["odometry"]["yaw_bias"],
+        config.odometry_noise().yaw_bias
+    );
+    assert_eq!(
+        carrier["odometry_drift"]["yaw_bias"],
+        pass_through::sim::OdometryNoise::drifted().yaw_bias
+    );
+    // Another world by its open bay; an unknown one is refused by name.
+    let (code, stdout, _) = pass_through(&["scene", "--out", "-", "--open", "t1"]);
+    assert_eq!(code, 0);
+    let t1: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(t1["open"], "t1");
+    assert_eq!(t1["loads"], worlds[0]["loads"]);
+    let (code, _, stderr) = pass_through(&["scene", "--out", "-", "--open", "t9"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("no bay named \"t9\""), "{stderr}");
 }
 
 #[test]
-fn the_scene_of_one_world_holds_what_the_simulator_senses_with() {
-    let layout = Layout::report();
-    let config = pass_through::sim::SimConfig::new();
-    let t1 = layout.world_named("t1").unwrap();
-    let scene = layout.world_scene(t1, &config);
-    let sim = pass_through::sim::Simulator::new(&layout, t1, config).unwrap();
-    // Walls, racks and this world's loads are exactly the simulator's boxes.
-    assert_eq!(
-        scene.walls.len() + scene.racks.len() + scene.loads.len(),
-        sim.boxes().boxes().len()
+fn run_refuses_an_unknown_world_a_failing_floor_and_a_policy_of_another_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let out = out.to_str().unwrap();
+    // An unknown world is bad usage, named with the choices.
+    let (code, _, stderr) = pass_through(&["run", "--open", "t9", "--out", out]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("--open t9") && stderr.contains("t1, t2, t3 (or all)"),
+        "{stderr}"
     );
-    let loads: Vec<&str> = scene
-        .loads
-        .iter()
-        .map(|b| b.corners.name.as_str())
-        .collect();
-    assert_eq!(loads, ["t2", "t3"]);
-    for b in scene.racks.iter().chain(&scene.loads) {
-        let [x0, y0] = b.corners.min;
-        let [x1, y1] = b.corners.max;
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    // A floor that fails a check: refused before anything moves, the check named.
+    let narrow = dir.path().join("narrow.toml");
+    let text = REPORT_LAYOUT
+        .replacen(
+            "name = \"t2\"\nx = 0.0\nwidth = 2.6",
+            "name = \"t2\"\nx = 0.0\nwidth = 0.6",
+            1,
+        )
+        .replacen("width = 1.8", "width = 0.5", 1);
+    std::fs::write(&narrow, text).unwrap();
+    let (code, _, stderr) = pass_through(&["run", "--layout", narrow.to_str().unwrap()]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(
+        stderr.contains("floor check failed: through t2:"),
+        "{stderr}"
+    );
+    // A policy that does not solve the problem (crossing t2 before anybody knows anything),
+    // one naming an action the problem does not have, and a file that is not a policy: each
+    // refused naming the file.
+    for (file, body, why) in [
+        (
+            "rash.json",
+            r#"{"root": 0, "nodes": [{"action": "cross_carrier_t2", "sensing": false,
+                "branches": [{"event": null, "next": null}]}]}"#,
+            "not a policy of the pass-through problem",
+        ),
+        (
+            "alien.json",
+            r#"{"root": 0, "nodes": [{"action": "fly_carrier_t2", "sensing": false,
+                "branches": [{"event": null, "next": null}]}]}"#,
+            "fly_carrier_t2",
+        ),
+        ("broken.json", "{", "not JSON"),
+    ] {
+        let path = dir.path().join(file);
+        std::fs::write(&path, body).unwrap();
+        let (code, _, stderr) = pass_through(&["run", "--policy", path.to_str().unwrap()]);
+        assert_eq!(code, 1, "{file}: {stderr}");
         assert!(
-            (b.centre[0] - 0.5 * (x0 + x1)).abs() < 1e-12 && (b.size[1] - (y1 - y0)).abs() < 1e-12
+            stderr.contains(file) && stderr.contains(why),
+            "{file}: {stderr}"
         );
+        assert!(!stderr.contains("panicked"), "{stderr}");
     }
-    assert_eq!(scene.lidar.height, 0.18);
-    assert_eq!(scene.lidar.range_sigma, config.lidar_noise().range_sigma);
-    assert_eq!(scene.control_period, 0.05);
-    assert!((scene.physics_step - 0.01).abs() < 1e-12);
-    assert_eq!(
-        scene.robots[2].odometry.wheel_base,
-        layout.robots()[2].wheel_base
-    );
-    let (code, stdout, _) = pass_through(&["scene", "--out", "-", "--open", "t1"]);
-    assert_eq!(code, 0);
-    // Both read back from text: serde_json's parser may round a float's last digit.
-    let text = serde_json::to_string(&scene).unwrap();
-    assert_eq!(
-        serde_json::from_str::<serde_json::Value>(&stdout).unwrap(),
-        serde_json::from_str::<serde_json::Value>(&text).unwrap()
-    );
-    let (code, _, stderr) = pass_through(&["scene", "--out", "-", "--open", "t9"]);
+    let missing = dir.path().join("missing.json");
+    let (code, _, stderr) = pass_through(&["run", "--policy", missing.to_str().unwrap()]);
     assert_eq!(code, 1);
-    assert!(stderr.contains("no world `t9`"), "{stderr}");
+    assert!(stderr.contains("missing.json"), "{stderr}");
+    let (code, _, stderr) = pass_through(&["run", "--time-limit", "-1"]);
+    assert_eq!(code, 2, "{stderr}");
+}
+
+/// A run that cannot finish in its time limit ends, writes `reached_goal: false` and the reason
+/// into summary.json, and exits 1 naming it; never a hang.
+#[test]
+fn a_run_past_its_time_limit_writes_the_reason_and_exits_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t2");
+    let (code, stdout, stderr) = pass_through(&[
+        "run",
+        "--open",
+        "t2",
+        "--time-limit",
+        "3",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(stderr.contains("time limit of 3 s passed"), "{stderr}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["reached_goal"], false);
+    assert!(summary["reason"]
+        .as_str()
+        .unwrap()
+        .contains("time limit of 3 s passed"));
+    assert!(summary["sim_s"].as_f64().unwrap() < 4.0);
+    assert!(out.join("run.jsonl").exists() && out.join("floorplan.png").exists());
+    // The policy the run was given by file runs as the one it plans.
+    let policy = dir.path().join("policy.json");
+    let plan = pass_through::executor::MissionPlan::new(&Layout::report()).unwrap();
+    std::fs::write(&policy, plan.policy.to_json().to_string()).unwrap();
+    let (code, stdout, _) = pass_through(&[
+        "run",
+        "--policy",
+        policy.to_str().unwrap(),
+        "--time-limit",
+        "1",
+        "--quiet",
+    ]);
+    assert_eq!(code, 1);
+    assert!(stdout.contains("Table 4: the open = t2 world"), "{stdout}");
 }

@@ -95,7 +95,6 @@ pub(crate) struct LidarFile {
     pub range_min: Number,
     pub range_max: Number,
     pub rate_hz: Number,
-    pub height: Option<Number>,
 }
 
 #[derive(Debug, Deserialize)]

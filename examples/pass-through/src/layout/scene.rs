@@ -1,18 +1,63 @@
 //! The layout as a scene description (JSON): every solid box with what it is, the robots, the
 //! lidar, the dock, the bays and each world's loads, all derived here, so that a second
 //! implementation of the world (a MuJoCo scene built from Python) places exactly what the
-//! simulator collides with and no shelf is placed twice.
-//!
-//! [`Layout::scene`] describes every world at once; [`Layout::world_scene`] describes the one a
-//! run uses, with what a physics engine needs beside the boxes (each box also by centre, size and
-//! yaw, the scan plane's height and the sensors' noise, the control period and physics step, and
-//! each robot's odometry error model), so that a second implementation reproduces the simulator's
-//! sensing and not only its floor.
+//! simulator collides with and no shelf is placed twice. It also carries what that second
+//! implementation must simulate exactly as the Rust simulator does: the control period and
+//! physics step, the lidar's noise and the odometry's drift model (the simulator's defaults,
+//! [`SimConfig::new`]), so that neither side keeps its own copy of a number.
 
 use serde::Serialize;
 
 use super::{BayId, Layout, Rect, Role};
-use crate::sim::SimConfig;
+use crate::sim::{LidarNoise, OdometryNoise, SimConfig};
+
+/// The height above the floor of every robot's lidar, metres: the plane the scene's solids are
+/// sliced at by the scene check (Section 9). The plan is 2-D; an LDS-01 on a TurtleBot-class
+/// base scans about 0.2 m up.
+pub const LASER_HEIGHT: f64 = 0.2;
+
+/// Heights of the scene's solids, metres (the plan is 2-D; these only make the scene 3-D).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SceneHeights {
+    /// The hall's walls.
+    pub wall: f64,
+    /// A rack: the AWS ShelfD's collision mesh is 2.64 m tall (Section 11).
+    pub rack: f64,
+    /// A pallet load.
+    pub load: f64,
+}
+
+/// How the Rust simulator steps, which a second implementation must match.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SceneSim {
+    /// Seconds of one `World::step`.
+    pub control_period: f64,
+    /// Seconds of one physics step (a whole fraction of the control period).
+    pub physics_step: f64,
+}
+
+/// A wheel odometry's drift model (the simulator's `OdometryNoise`): each wheel's increment `d`
+/// reads `d · (1 + bias) + N(0, (wheel_sigma · √|d|)²)`, the biases `±scale_bias ∓ yaw_bias / 2`
+/// (left) and `±scale_bias ± yaw_bias / 2` (right), both signs drawn once per robot from the seed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SceneOdometry {
+    /// Standard deviation per square-root metre rolled.
+    pub wheel_sigma: f64,
+    /// Magnitude of the common scale error.
+    pub scale_bias: f64,
+    /// The difference between the right and the left wheel's scale errors.
+    pub yaw_bias: f64,
+}
+
+impl From<OdometryNoise> for SceneOdometry {
+    fn from(o: OdometryNoise) -> SceneOdometry {
+        SceneOdometry {
+            wheel_sigma: o.wheel_sigma,
+            scale_bias: o.scale_bias,
+            yaw_bias: o.yaw_bias,
+        }
+    }
+}
 
 /// An axis-aligned box: `[min_x, min_y]` and `[max_x, max_y]`, metres.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -50,6 +95,10 @@ pub struct SceneRobot {
     pub max_linear: f64,
     /// Turn-rate limit, rad/s.
     pub max_angular: f64,
+    /// Its odometry's drift model by default.
+    pub odometry: SceneOdometry,
+    /// Its odometry's drift model in a `drift` run (Section 8's drifted carrier).
+    pub odometry_drift: SceneOdometry,
 }
 
 /// One world: its open bay and the loads standing in the others.
@@ -82,6 +131,14 @@ pub struct Scene {
     pub worlds: Vec<SceneWorld>,
     /// The world a run uses unless told otherwise.
     pub default_world: String,
+    /// The world this scene places: its open bay.
+    pub open: String,
+    /// The loads of that world (those of its entry in `worlds`).
+    pub loads: Vec<SceneBox>,
+    /// Heights of the solids.
+    pub heights: SceneHeights,
+    /// The simulator's steps.
+    pub sim: SceneSim,
 }
 
 /// The grid of the scene.
@@ -110,101 +167,12 @@ pub struct SceneLidar {
     pub range_max: f64,
     /// Scans per second.
     pub rate_hz: f64,
-}
-
-/// A box of one world's scene: its corners, and the same box as a physics engine places it
-/// (centre, full size, yaw about the vertical; every box of a layout is axis-aligned, yaw 0).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct WorldBox {
-    /// The box by its corners.
-    #[serde(flatten)]
-    pub corners: SceneBox,
-    /// Its centre `[x, y]`, metres.
-    pub centre: [f64; 2],
-    /// Its full extent `[along x, along y]`, metres.
-    pub size: [f64; 2],
-    /// Its turn about the vertical, radians (0: the layout places axis-aligned boxes).
-    pub yaw: f64,
-}
-
-impl From<SceneBox> for WorldBox {
-    fn from(b: SceneBox) -> WorldBox {
-        WorldBox {
-            centre: [0.5 * (b.min[0] + b.max[0]), 0.5 * (b.min[1] + b.max[1])],
-            size: [b.max[0] - b.min[0], b.max[1] - b.min[1]],
-            yaw: 0.0,
-            corners: b,
-        }
-    }
-}
-
-/// A robot's wheel odometry as the Rust simulator models it ([`crate::sim::OdometryNoise`]):
-/// each wheel's increment is scaled by `1 + bias` and gets Gaussian noise of
-/// `wheel_sigma · √|increment|`; the biases are `s·scale_bias ∓ y·yaw_bias / 2` (left, right)
-/// with the signs `s`, `y` drawn once per robot from the run's seed.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SceneOdometry {
-    /// Noise of each wheel's increment per square-root metre rolled.
-    pub wheel_sigma: f64,
-    /// Magnitude of the common scale error of both wheels.
-    pub scale_bias: f64,
-    /// The difference between the right and the left wheel's scale errors.
-    pub yaw_bias: f64,
-    /// The wheel base the odometry integrates with, metres.
-    pub wheel_base: f64,
-}
-
-/// A robot of one world's scene: the robot and its odometry's error model.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct WorldRobot {
-    /// The robot.
-    #[serde(flatten)]
-    pub robot: SceneRobot,
-    /// Its odometry's error model.
-    pub odometry: SceneOdometry,
-}
-
-/// The lidar of one world's scene: the layout's scanner and its noise.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct WorldLidar {
-    /// The scanner.
-    #[serde(flatten)]
-    pub lidar: SceneLidar,
-    /// The scan plane's height above the floor, metres.
-    pub height: f64,
-    /// Standard deviation of the Gaussian noise of each return, metres.
+    /// Standard deviation of each return's Gaussian noise, metres.
     pub range_sigma: f64,
-    /// Probability that a beam returns nothing valid (reported as 0.0).
+    /// Probability that a beam is dropped (reported as 0.0).
     pub dropout: f64,
-}
-
-/// One world of the layout as a physics engine builds it.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct WorldScene {
-    /// The open bay: the world's name.
-    pub open: String,
-    /// The hall's floor, inside its walls.
-    pub hall: WorldBox,
-    /// The grid every map lies on.
-    pub grid: SceneGrid,
-    /// The hall's walls.
-    pub walls: Vec<WorldBox>,
-    /// The racks.
-    pub racks: Vec<WorldBox>,
-    /// The loads standing in this world's closed bays.
-    pub loads: Vec<WorldBox>,
-    /// The bays' interiors (not solid).
-    pub bays: Vec<WorldBox>,
-    /// The dock (not solid).
-    pub dock: WorldBox,
-    /// The robots with their odometry models.
-    pub robots: Vec<WorldRobot>,
-    /// The lidar every robot carries, with its noise.
-    pub lidar: WorldLidar,
-    /// Seconds of one world step (one command, one observation per robot).
-    pub control_period: f64,
-    /// Seconds of one physics step (a control period is a whole number of them).
-    pub physics_step: f64,
+    /// Height of the scan plane above the floor, metres.
+    pub height: f64,
 }
 
 fn scene_box(kind: &'static str, name: impl Into<String>, r: Rect) -> SceneBox {
@@ -217,11 +185,28 @@ fn scene_box(kind: &'static str, name: impl Into<String>, r: Rect) -> SceneBox {
 }
 
 impl Layout {
-    /// The scene: everything a second world implementation needs to place, derived from this
-    /// layout (the simulator's walls are the `wall` boxes, its racks the `rack` boxes, its
-    /// loads those of the world it runs).
+    /// The scene of the default world ([`Layout::scene_for`] of [`Layout::default_world`]).
     pub fn scene(&self) -> Scene {
-        let world = self.true_world(self.default_world);
+        self.scene_for(self.default_world)
+    }
+
+    /// The scene of the world where `open` is the open bay: everything a second world
+    /// implementation needs to place, derived from this layout (the simulator's walls are the
+    /// `wall` boxes, its racks the `rack` boxes, its loads `loads`).
+    ///
+    /// # Panics
+    /// If `open` is not a bay of this layout (ids come from [`Layout::bay_named`] or
+    /// [`Layout::bay_ids`]).
+    pub fn scene_for(&self, open: BayId) -> Scene {
+        let world = self.true_world(open);
+        let loads_of = |open: BayId| -> Vec<SceneBox> {
+            self.bay_ids()
+                .filter(|&b| b != open)
+                .map(|b| scene_box("load", self.bay(b).name.clone(), self.load_in(b)))
+                .collect()
+        };
+        let config = SimConfig::new();
+        let lidar_noise = LidarNoise::default();
         let walls = world
             .obstacles()
             .iter()
@@ -273,6 +258,8 @@ impl Layout {
                         wheel_base: r.wheel_base,
                         max_linear: r.max_linear,
                         max_angular: r.max_angular,
+                        odometry: OdometryNoise::default().into(),
+                        odometry_drift: OdometryNoise::drifted().into(),
                     }
                 })
                 .collect(),
@@ -281,79 +268,44 @@ impl Layout {
                 range_min: self.lidar.range_min,
                 range_max: self.lidar.range_max,
                 rate_hz: self.lidar.rate_hz,
+                range_sigma: lidar_noise.range_sigma,
+                dropout: lidar_noise.dropout,
+                height: LASER_HEIGHT,
             },
             worlds: self
                 .worlds
                 .iter()
                 .map(|&open| SceneWorld {
                     open: self.bay(open).name.clone(),
-                    loads: self
-                        .bay_ids()
-                        .filter(|&b| b != open)
-                        .map(|b| scene_box("load", self.bay(b).name.clone(), self.load_in(b)))
-                        .collect(),
+                    loads: loads_of(open),
                 })
                 .collect(),
             default_world: self.bay(self.default_world).name.clone(),
-        }
-    }
-
-    /// The world in which `open` is the open bay, as a physics engine builds it, with the
-    /// sensors and periods of `sim` (the Rust simulator's: pass the [`SimConfig`] a run of the
-    /// simulator would use, so that both implementations sense alike).
-    ///
-    /// # Panics
-    /// If `open` is not a bay of this layout (ids come from this layout's own accessors).
-    pub fn world_scene(&self, open: BayId, sim: &SimConfig) -> WorldScene {
-        let scene = self.scene();
-        let boxes = |v: Vec<SceneBox>| v.into_iter().map(WorldBox::from).collect::<Vec<_>>();
-        let (walls, racks): (Vec<_>, Vec<_>) =
-            scene.solids.into_iter().partition(|b| b.kind == "wall");
-        let name = self.bay(open).name.clone();
-        let loads = scene
-            .worlds
-            .into_iter()
-            .find(|w| w.open == name)
-            .map(|w| w.loads)
-            .unwrap_or_default();
-        let odometry = sim.odometry_noise();
-        let noise = sim.lidar_noise();
-        WorldScene {
-            open: name,
-            hall: scene.hall.into(),
-            grid: scene.grid,
-            walls: boxes(walls),
-            racks: boxes(racks),
-            loads: boxes(loads),
-            bays: boxes(scene.bays),
-            dock: scene.dock.into(),
-            robots: scene
-                .robots
-                .into_iter()
-                .map(|robot| WorldRobot {
-                    odometry: SceneOdometry {
-                        wheel_sigma: odometry.wheel_sigma,
-                        scale_bias: odometry.scale_bias,
-                        yaw_bias: odometry.yaw_bias,
-                        wheel_base: robot.wheel_base,
-                    },
-                    robot,
-                })
-                .collect(),
-            lidar: WorldLidar {
-                lidar: scene.lidar,
-                height: self.lidar.height,
-                range_sigma: noise.range_sigma,
-                dropout: noise.dropout,
+            open: self.bay(open).name.clone(),
+            loads: loads_of(open),
+            heights: SceneHeights {
+                wall: 3.0,
+                rack: 2.64,
+                load: 1.5,
             },
-            control_period: sim.control_period(),
-            physics_step: sim.physics_step(),
+            sim: SceneSim {
+                control_period: config.control_period(),
+                physics_step: config.physics_step(),
+            },
         }
     }
 
     /// [`Layout::scene`] as pretty-printed JSON.
     pub fn scene_json(&self) -> String {
-        serde_json::to_string_pretty(&self.scene())
+        self.scene_json_for(self.default_world)
+    }
+
+    /// [`Layout::scene_for`] as pretty-printed JSON.
+    ///
+    /// # Panics
+    /// If `open` is not a bay of this layout.
+    pub fn scene_json_for(&self, open: BayId) -> String {
+        serde_json::to_string_pretty(&self.scene_for(open))
             .unwrap_or_else(|e| unreachable!("a scene of numbers and names serialises: {e}"))
     }
 }

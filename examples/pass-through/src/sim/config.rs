@@ -58,9 +58,8 @@ impl OdometryNoise {
 }
 
 impl OdometryNoise {
-    /// The report's drifted odometry (Section 8): the default noise with the wheels 0.1 %
-    /// apart, so that the carrier's heading drifts 2.5 mrad per metre (`pass-through run
-    /// --drift`).
+    /// The report's drifted carrier (Section 8, `--drift`): the default noise with the wheels
+    /// 0.1 % apart, so that the carrier (0.4 m wheel base) drifts 2.5 mrad per metre driven.
     pub fn drifted() -> OdometryNoise {
         OdometryNoise {
             yaw_bias: 0.001,
