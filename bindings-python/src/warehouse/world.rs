@@ -91,7 +91,8 @@ impl RustWorld {
     /// noise): what a figure or a film draws.
     #[getter]
     fn scene<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyAny>> {
-        let value = super::layout::scene_value(&self.layout.inner, self.world, self.inner.config())?;
+        let value =
+            super::layout::scene_value(&self.layout.inner, self.world, self.inner.config())?;
         Ok(json::to_python(py, &value)?)
     }
 
