@@ -170,8 +170,8 @@ def slab_ranges(s, pose, others, beams, range_max):
 
 @pytest.mark.parametrize("world", ["t1", "t2"])
 def test_the_lidar_agrees_with_a_ray_caster_of_its_own(world):
-    s = scene(world, exact=True) if _has_warehouse() else scene(world)
-    w = MujocoWorld(s if not _has_warehouse() else layout(), world, exact=True)
+    s = scene(world, exact=True)
+    w = MujocoWorld(layout(), world, exact=True)
     lidar = s["lidar"]
     # From the starts, then after the carrier and the scouts moved (and turned) a little.
     for _ in range(2):
@@ -189,15 +189,6 @@ def test_the_lidar_agrees_with_a_ray_caster_of_its_own(world):
         for _ in range(30):
             w.step([{"robot": 0, "linear": 0.3, "angular": 0.4},
                     {"robot": 2, "linear": 0.5, "angular": 0.0}])
-
-
-def _has_warehouse():
-    try:
-        from delkit.warehouse import Layout  # noqa: F401
-
-        return True
-    except ImportError:
-        return False
 
 
 def test_lidar_noise_and_dropout_are_the_rust_simulators_and_seeded():
@@ -352,3 +343,28 @@ def test_unknown_worlds_seeds_and_layouts_are_refused_clearly():
         MujocoWorld(42, "t2")
     with pytest.raises(ValueError, match="XML"):
         MujocoWorld(scene("t2"), "t2", mjcf="<mujoco><worldbody><geom></mujoco>")
+
+
+def test_a_slaloming_base_turns_as_its_wheels_say():
+    # The drive's armature keeps the chassis' yaw on the wheels' (without it a scout's yaw
+    # wobbled off them by half a radian a second and its odometry was a radian off in 20 s).
+    import copy
+
+    s = copy.deepcopy(scene("t2", exact=True))
+    # Each robot alone on the open floor north of the dispatch rows, heading east.
+    for robot, y in zip(s["robots"], (19.8, 21.5, 22.0)):
+        robot["start"] = [-13.0, y, 0.0]
+    for who in range(3):
+        w = MujocoWorld(s, "t2", exact=True)
+        top = s["robots"][who]["max_linear"]
+        for k in range(400):
+            t = 0.05 * k
+            # As the navigation drives: 0.5 m/s² and 2.5 rad/s² at most.
+            v = min(0.9 * top, 0.5 * t)
+            om = float(np.clip(0.8 * math.cos(2 * math.pi * t / 4), -2.5 * t, 2.5 * t))
+            obs = w.step([{"robot": who, "linear": v, "angular": om}])
+            assert not obs[who]["bumper"]
+        x, y, yaw = w.true_pose(who)
+        assert x > -13.0 + 0.8 * 0.9 * top * 18, (who, x)
+        assert abs(obs[who]["odometry"][2] - yaw) < 0.02, who
+        assert math.hypot(obs[who]["odometry"][0] - x, obs[who]["odometry"][1] - y) < 0.05, who

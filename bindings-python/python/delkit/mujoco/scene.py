@@ -237,11 +237,18 @@ def _robot_xml(robot: Mapping[str, Any], index: int, h: float) -> tuple[str, str
     bottom, top = w.radius * 0.5, h + 0.05
     chassis_z = 0.5 * (bottom + top)
     caster_x = radius - w.caster_radius - 0.02
-    # Each wheel pushes with at most 15 % of the base's weight: 3 m/s² for the pair, six times
-    # the navigation's acceleration limit, and below the traction of a wheel's quarter share of
-    # the weight, so that a base pushing into a rack stalls its wheels instead of spinning them.
+    # The drive is a geared motor: its rotor's inertia, reflected through the gearbox, is the
+    # wheel hinge's armature (three times the chassis' mass at the wheel's radius), and its
+    # torque saturates where the wheel pushes with 30 % of the base's weight. Both matter to the
+    # physics, not only to realism: with the bare wheels' inertia (2e-5 kg m²) the stiff
+    # velocity servo and the soft contacts feed a yaw wobble (a scout slaloming at 0.45 m/s:
+    # yaw rate off the wheels' by 0.57 rad/s rms, its odometry a radian off in 20 s; with the
+    # armature 0.05 rad/s during 1.5 rad/s turns, 0.002 rad/s driving, 5 mrad in 20 s). The
+    # saturation leaves 0.84 m/s² (the navigation asks 0.5) and is below the wheels' traction,
+    # so a base pushing into a rack stalls its wheels: its encoders creep 2 cm/s, not 0.5 m/s.
     weight = (w.chassis_mass + 4 * w.wheel_mass) * 9.81
-    torque = 0.15 * weight * w.radius
+    torque = 0.3 * weight * w.radius
+    armature = 3.0 * w.chassis_mass * w.radius**2
     q = quoteattr
     wheels = []
     actuators = []
@@ -252,7 +259,8 @@ def _robot_xml(robot: Mapping[str, Any], index: int, h: float) -> tuple[str, str
         # without the rim's extra contacts of a cylinder); the tyre drawn is a cylinder.
         wheels.append(
             f'      <body name={q(joint)} pos="{_f(0, sy, w.radius)}">\n'
-            f'        <joint name={q(joint)} type="hinge" axis="0 1 0" damping="0.0005"/>\n'
+            f'        <joint name={q(joint)} type="hinge" axis="0 1 0" damping="0.0005" '
+            f'armature="{_f(armature)}"/>\n'
             f'        <geom name={q(joint)} type="sphere" size="{_f(w.radius)}" '
             f'mass="{_f(w.wheel_mass)}" condim="3" friction="1 0.005 0.0001" '
             f'contype="{_FLOOR_BITS}" conaffinity="0" group="{GROUP_DECOR}" rgba="0 0 0 0"/>\n'
