@@ -353,3 +353,77 @@ fn a_strict_goal_out_of_reach_for_good_is_proved_unsolvable_before_search() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("0 expansions"), "{stderr}");
 }
+
+#[test]
+fn generate_pass_through_writes_a_task_that_grounds() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = delkit(&[
+        "generate",
+        "pass-through",
+        "--bays",
+        "6",
+        "--scouts",
+        "5",
+        "--carriers",
+        "1",
+        "-o",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let printed = String::from_utf8(out.stdout).unwrap();
+    let paths: Vec<&str> = printed.lines().collect();
+    assert_eq!(paths.len(), 2, "{printed}");
+    assert!(
+        paths[1].ends_with("pass-through-b6-s5-c1.epddl"),
+        "{printed}"
+    );
+    let ground = with_task(
+        "ground",
+        Path::new(paths[0]),
+        Path::new(paths[1]),
+        &["--json"],
+    );
+    assert_eq!(
+        ground.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&ground.stderr)
+    );
+    let v = json(&ground);
+    // 6 open, 36 covers, 6 hauls, delivered; 2·6·6 surveys and crossings, 2·36·6 shares.
+    assert_eq!(
+        (
+            v["atoms"].as_u64(),
+            v["actions"].as_u64(),
+            v["initial_worlds"].as_u64()
+        ),
+        (Some(49), Some(504), Some(6))
+    );
+}
+
+#[test]
+fn generate_refuses_arguments_out_of_range_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    for (args, flag) in [
+        (["--bays", "0", "--scouts", "1"], "--bays"),
+        (["--bays", "3", "--scouts", "4"], "--scouts"),
+        (["--bays", "3", "--open", "4"], "--open"),
+    ] {
+        let mut all = vec!["generate", "pass-through", "-o", d];
+        all.extend_from_slice(&args);
+        if !args.contains(&"--scouts") {
+            all.extend_from_slice(&["--scouts", "2"]);
+        }
+        let out = delkit(&all);
+        assert_eq!(out.status.code(), Some(2), "{all:?}");
+        let message = String::from_utf8_lossy(&out.stderr);
+        assert!(message.contains(flag), "{all:?}: {message}");
+    }
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}

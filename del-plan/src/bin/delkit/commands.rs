@@ -181,6 +181,22 @@ pub fn run(command: Command) -> Result<ExitCode, Failure> {
             let task: GroundTask = load_and_ground(&files)?.into();
             trace(&task, &actions, &family, &groups, json)
         }
+        Command::Generate {
+            family:
+                crate::Family::PassThrough {
+                    bays,
+                    scouts,
+                    carriers,
+                    private,
+                    open,
+                    output,
+                },
+        } => {
+            let family =
+                crate::generate::pass_through::Family::new(bays, scouts, carriers, private, open)
+                    .map_err(|e| Failure::usage(e.to_string()))?;
+            crate::generate::pass_through(&family, &output)
+        }
     }
 }
 

@@ -8,6 +8,7 @@
 //! delkit validate (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) (-a ACTION[:EVENT]... | --policy FILE) [--lenient] [--plank-observability] [--json]
 //! delkit audit    [-l LIB...] [--json] [--node-limit N] [--time-limit S] DIR...
 //! delkit trace    -d DOMAIN -p PROBLEM [-l LIB...] -a ACTION[:EVENT]... --family PRED [--group a,b]... [--json]
+//! delkit generate pass-through --bays N --scouts S --carriers C [--private] [--open K] [-o DIR]
 //! ```
 //!
 //! Every command that reads a task also takes the caps `--max-atoms`, `--max-actions`,
@@ -35,6 +36,7 @@
 mod audit;
 mod commands;
 mod exit;
+mod generate;
 mod load;
 mod output;
 mod progress;
@@ -271,6 +273,41 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
+    },
+    /// Write the EPDDL domain and a problem of a benchmark family, for any EPDDL planner.
+    Generate {
+        #[command(subcommand)]
+        family: Family,
+    },
+}
+
+/// The families `delkit generate` writes.
+#[derive(Subcommand, Debug)]
+enum Family {
+    /// The scaled pass-through problem (the report's instance: 3 bays, 2 scouts, 1 carrier):
+    /// one bay of N open, S scouts each covering a bay of its own (the first t1, the last tN),
+    /// C carriers. Writes `domain.epddl` (or `domain-private.epddl`) and
+    /// `pass-through-bN-sS-cC[-private][-open-tK].epddl` and prints their paths.
+    PassThrough {
+        /// Bays t1..tN (at least 1).
+        #[arg(long, value_name = "N")]
+        bays: usize,
+        /// Scouts s1..sS (1 to N).
+        #[arg(long, value_name = "S")]
+        scouts: usize,
+        /// Carriers c1..cC (at least 1).
+        #[arg(long, value_name = "C", default_value_t = 1)]
+        carriers: usize,
+        /// Exchanges as private announcements, bystanders oblivious (the report's Section 5).
+        #[arg(long)]
+        private: bool,
+        /// The single-world problem in which bay K (1 to N) is open and everybody knows it,
+        /// for sequential planners.
+        #[arg(long, value_name = "K")]
+        open: Option<usize>,
+        /// The directory to write into.
+        #[arg(short = 'o', long = "output", value_name = "DIR", default_value = ".")]
+        output: PathBuf,
     },
 }
 
