@@ -26,6 +26,7 @@
 //! were computed once.
 
 use super::space::StateSpace;
+use super::unsolvable::UnsolvableMemo;
 use super::{Outcome, PlannerConfig, SearchError, SearchProgress, Stats};
 use crate::ground_task::GroundTask;
 use crate::policy::{Branch, Policy, PolicyNode};
@@ -55,6 +56,8 @@ struct Graph<'t> {
     expanded: Vec<usize>,
     /// The expanded states with an AND node that has each state as an outcome.
     parents: Vec<Vec<usize>>,
+    /// The states proved unsolvable, for good.
+    unsolvable: UnsolvableMemo,
 }
 
 impl<'t> Graph<'t> {
@@ -98,6 +101,19 @@ impl<'t> Graph<'t> {
         }
         self.ands[state] = Some(ands);
         self.expanded.push(state);
+        let (values, all_ands) = (&self.value, &self.ands);
+        self.unsolvable.expanded(
+            state,
+            |s| values[s] == 0,
+            &self.parents,
+            |s| {
+                all_ands[s].as_ref().map(|ands| {
+                    ands.iter()
+                        .map(|and| and.outcomes.iter().map(|&(_, o)| o).collect())
+                        .collect()
+                })
+            },
+        );
         // The root's value is the least depth a policy can have, as far as is known.
         let least_depth = self.value[0];
         self.space.report(|| {
@@ -130,11 +146,23 @@ impl<'t> Graph<'t> {
         let cap = u32::try_from(self.space.len()).unwrap_or(INFINITE - 1) + 1;
         let mut queued = vec![false; self.value.len()];
         let mut queue: std::collections::VecDeque<usize> = std::collections::VecDeque::new();
+        // A state proved unsolvable is infinite for good: its parents are revised once, and
+        // it never is again.
+        for proved in self.unsolvable.take_new() {
+            self.value[proved] = INFINITE;
+            self.best[proved] = None;
+            for &parent in &self.parents[proved] {
+                if !std::mem::replace(&mut queued[parent], true) {
+                    queue.push_back(parent);
+                }
+            }
+        }
+        let unsolvable = &self.unsolvable;
         let infinite = self
             .expanded
             .iter()
             .copied()
-            .filter(|&s| self.value[s] == INFINITE);
+            .filter(|&s| self.value[s] == INFINITE && !unsolvable.is_proved(s));
         for state in expanded_now.iter().copied().chain(infinite) {
             if !std::mem::replace(&mut queued[state], true) {
                 queue.push_back(state);
@@ -142,7 +170,7 @@ impl<'t> Graph<'t> {
         }
         while let Some(state) = queue.pop_front() {
             queued[state] = false;
-            if self.space.is_goal(state)? {
+            if self.unsolvable.is_proved(state) || self.space.is_goal(state)? {
                 continue;
             }
             let Some((v, choice)) = self.bellman(state, cap) else {
@@ -161,9 +189,8 @@ impl<'t> Graph<'t> {
         // What a full sweep over the expanded states would find: nothing left to change.
         // (Goal states are never expanded.)
         debug_assert!(
-            self.expanded
-                .iter()
-                .all(|&s| self.bellman(s, cap) == Some((self.value[s], self.best[s]))),
+            self.expanded.iter().all(|&s| self.unsolvable.is_proved(s)
+                || self.bellman(s, cap) == Some((self.value[s], self.best[s]))),
             "revision stopped short of the fixed point"
         );
         Ok(())
@@ -223,6 +250,7 @@ pub(super) fn search(
         best: Vec::new(),
         expanded: Vec::new(),
         parents: Vec::new(),
+        unsolvable: UnsolvableMemo::new(config.unsolvable_memo()),
     };
     if let Some(reason) = graph.space.exceeded() {
         return Ok((Outcome::Stopped(reason), graph.space.finish()));
@@ -231,7 +259,7 @@ pub(super) fn search(
     if graph.space.is_goal(0)? {
         return Ok((Outcome::Solved(Policy::default()), graph.space.finish()));
     }
-    if graph.space.dead_end() {
+    if graph.space.dead_end(true) {
         return Ok((Outcome::Unsolvable, graph.space.finish()));
     }
     // Phase 1: the least depth.

@@ -40,7 +40,7 @@ pub(super) fn search(
     if space.is_goal(0)? {
         return Ok((Outcome::Solved(sequence(task, &[], 0)), space.finish()));
     }
-    if space.dead_end() {
+    if space.dead_end(false) {
         return Ok((Outcome::Unsolvable, space.finish()));
     }
     let conjuncts: Vec<Formula> = match &task.goal {

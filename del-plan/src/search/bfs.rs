@@ -37,7 +37,7 @@ pub(super) fn search(
     if space.is_goal(0)? {
         return Ok((Outcome::Solved(sequence(task, &[], 0)), space.finish()));
     }
-    if space.dead_end() {
+    if space.dead_end(false) {
         return Ok((Outcome::Unsolvable, space.finish()));
     }
     // parent[t] = (state it was first reached from, action that reached it).

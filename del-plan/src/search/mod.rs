@@ -21,12 +21,15 @@ mod bfs;
 mod dead_end;
 mod invariants;
 mod progress;
+mod relaxation;
 pub mod space;
 mod table;
+mod unsolvable;
 
 pub use crate::world_label::DisplayUnfounded;
 pub use dead_end::{strict_dead_end, DeadEnd};
 pub use progress::{ProgressSnapshot, SearchProgress};
+pub use relaxation::{relaxed_dead_end, RelaxedDeadEnd};
 pub use space::{goal_holds, step, unfounded_goal, Applied, StateSpace, StepResult, Unfounded};
 
 use crate::ground_task::GroundTask;
@@ -243,6 +246,10 @@ pub struct PlannerConfig {
     clock_start: Option<Instant>,
     /// `None` for one.
     threads: Option<usize>,
+    /// Whether the relaxation is skipped (`Default` leaves every technique on).
+    no_relaxation: bool,
+    /// Whether AO*'s memo of proven-unsolvable states is off.
+    no_unsolvable_memo: bool,
 }
 
 impl PlannerConfig {
@@ -305,6 +312,40 @@ impl PlannerConfig {
     pub fn with_threads(mut self, threads: usize) -> Self {
         self.threads = Some(threads.max(1));
         self
+    }
+
+    /// Whether a search first tries to prove the goal out of reach by the relaxation of
+    /// [`relaxed_dead_end`] (on by default): the designated worlds no event can tell apart
+    /// and the atoms no usable action can change. It costs one pass over the actions per
+    /// round of its fixed point and decides nothing a search would not: switching it off
+    /// changes the statistics of an unsolvable task, never an outcome.
+    #[must_use]
+    pub fn with_relaxation(mut self, on: bool) -> Self {
+        self.no_relaxation = !on;
+        self
+    }
+
+    /// Whether AO* keeps a memo of the states it has proved unsolvable (on by default): a
+    /// state none of whose actions is applicable, or each of whose actions has an outcome
+    /// proved unsolvable, keeps an infinite value in every later iteration, is never
+    /// revised again, and is pruned from the size phase. It changes no outcome, depth or
+    /// size.
+    #[must_use]
+    pub fn with_unsolvable_memo(mut self, on: bool) -> Self {
+        self.no_unsolvable_memo = !on;
+        self
+    }
+
+    /// Whether the relaxation is on.
+    #[must_use]
+    pub fn relaxation(&self) -> bool {
+        !self.no_relaxation
+    }
+
+    /// Whether AO*'s memo of proven-unsolvable states is on.
+    #[must_use]
+    pub fn unsolvable_memo(&self) -> bool {
+        !self.no_unsolvable_memo
     }
 
     /// The semantics.

@@ -767,12 +767,29 @@ impl<'t> StateSpace<'t> {
         Ok(false)
     }
 
-    /// Whether the task is proved unsolvable before any search: in strict semantics, the goal
-    /// needs the knowledge of an agent that considers no world possible at the designated
-    /// worlds, which no action can change ([`strict_dead_end`](super::strict_dead_end)).
+    /// Whether the task is proved unsolvable before any search, for conditional plans or,
+    /// with `conditional` false, for sequences: in strict semantics, the goal needs the
+    /// knowledge of an agent that considers no world possible at the designated worlds,
+    /// which no action can change ([`strict_dead_end`](super::strict_dead_end)); and, with
+    /// the relaxation on ([`PlannerConfig::with_relaxation`]), the goal cannot hold at some
+    /// designated world that no event tells apart from another
+    /// ([`relaxed_dead_end`](super::relaxed_dead_end), over the actions as updates apply
+    /// them).
     #[must_use]
-    pub fn dead_end(&self) -> bool {
-        self.config.semantics() == Semantics::Strict && super::strict_dead_end(self.task).is_some()
+    pub fn dead_end(&self, conditional: bool) -> bool {
+        let semantics = self.config.semantics();
+        if semantics == Semantics::Strict && super::strict_dead_end(self.task).is_some() {
+            return true;
+        }
+        self.config.relaxation()
+            && super::relaxed_dead_end(
+                &self.task.initial,
+                self.actions.iter().map(PackedAction::action),
+                &self.task.goal,
+                semantics,
+                conditional,
+            )
+            .is_some()
     }
 
     /// The limit that has been passed, if any. Once one has, the search is stopped: every

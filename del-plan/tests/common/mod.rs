@@ -3,6 +3,8 @@
 
 #![allow(dead_code)] // Each test file uses the helpers it needs.
 
+pub mod random_task;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 

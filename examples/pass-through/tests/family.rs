@@ -11,7 +11,7 @@
 mod generator;
 
 use del_plan::ground_task::GroundTask;
-use del_plan::search::{Planner, PlannerConfig};
+use del_plan::search::{relaxed_dead_end, Outcome, Planner, PlannerConfig, Semantics};
 use del_plan::{load, Source};
 use generator::Family;
 use pass_through::domain::{Exchange, PassThrough, Shape};
@@ -110,4 +110,48 @@ fn the_generated_domain_is_the_examples_domain() {
             std::fs::read_to_string(dir.join(file)).unwrap()
         );
     }
+}
+
+fn scaled(bays: usize, scouts: usize, carriers: usize) -> GroundTask {
+    let domain = PassThrough::with_shape(
+        Exchange::SemiPrivate,
+        &Shape::scaled(bays, scouts, carriers),
+    );
+    GroundTask::new(
+        "pass-through",
+        "scaled",
+        domain.initial().clone(),
+        domain.actions().to_vec(),
+        domain.goal(),
+    )
+}
+
+#[test]
+fn bays_no_scout_covers_are_refuted_before_any_search() {
+    let refuted = |task: &GroundTask, conditional| {
+        relaxed_dead_end(
+            &task.initial,
+            task.actions.iter().map(|a| &**a),
+            &task.goal,
+            Semantics::Strict,
+            conditional,
+        )
+    };
+    // Two uncovered bays: their worlds are never told apart, and the carrier can cross
+    // neither on true knowledge.
+    let task = scaled(6, 4, 1);
+    let proof = refuted(&task, true).expect("(6,4,1) has two uncovered bays");
+    assert_eq!(proof.companions.len(), 2);
+    let (outcome, stats) = Planner::new(&task, PlannerConfig::new()).aostar().unwrap();
+    assert_eq!((outcome, stats.expansions), (Outcome::Unsolvable, 0));
+    // The search without the relaxation agrees where it can finish.
+    let small = scaled(4, 2, 1);
+    assert!(refuted(&small, true).is_some());
+    let off = PlannerConfig::new().with_relaxation(false);
+    let (outcome, stats) = Planner::new(&small, off).aostar().unwrap();
+    assert_eq!(outcome, Outcome::Unsolvable);
+    assert!(stats.expansions > 0);
+    // One uncovered bay is known by elimination: nothing is refuted.
+    assert_eq!(refuted(&scaled(5, 4, 1), true), None);
+    assert_eq!(refuted(&scaled(3, 2, 1), true), None);
 }

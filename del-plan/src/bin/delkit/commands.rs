@@ -88,15 +88,18 @@ pub fn run(command: Command) -> Result<ExitCode, Failure> {
             progress,
             progress_interval,
             threads,
+            techniques,
         } => {
             // The time limit counts from here: loading, grounding and the initial
             // contraction are part of what it bounds.
             let start = Instant::now();
             let strategy =
                 Strategy::from_name(&strategy).ok_or_else(|| Failure::usage("unknown strategy"))?;
-            let mut config = PlannerConfig::new()
-                .with_semantics(semantics(lenient))
-                .with_clock_start(start);
+            let mut config = techniques.apply(
+                PlannerConfig::new()
+                    .with_semantics(semantics(lenient))
+                    .with_clock_start(start),
+            );
             if let Some(n) = node_limit {
                 config = config.with_node_limit(n);
             }

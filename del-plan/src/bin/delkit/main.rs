@@ -4,7 +4,7 @@
 //! delkit parse    -d DOMAIN -p PROBLEM [-l LIB...]
 //! delkit ground   -d DOMAIN -p PROBLEM [-l LIB...] [--json]
 //! delkit export   -d DOMAIN -p PROBLEM [-l LIB...] [-o DIR]
-//! delkit plan     (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) [--strategy aostar|bfs|astar|greedy] [--lenient] [--plank-observability] [--json] [--dot FILE] [--node-limit N] [--time-limit S] [--memory-limit BYTES] [--threads N] [--quiet | --progress]
+//! delkit plan     (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) [--strategy aostar|bfs|astar|greedy] [--lenient] [--plank-observability] [--json] [--dot FILE] [--node-limit N] [--time-limit S] [--memory-limit BYTES] [--threads N] [--no-relaxation] [--no-unsolvable-memo] [--quiet | --progress]
 //! delkit validate (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) (-a ACTION[:EVENT]... | --policy FILE) [--lenient] [--plank-observability] [--json]
 //! delkit audit    [-l LIB...] [--json] [--node-limit N] [--time-limit S] DIR...
 //! delkit trace    -d DOMAIN -p PROBLEM [-l LIB...] -a ACTION[:EVENT]... --family PRED [--group a,b]... [--json]
@@ -40,6 +40,7 @@ mod generate;
 mod load;
 mod output;
 mod progress;
+mod techniques;
 
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -216,6 +217,8 @@ enum Command {
         )]
         #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
         threads: Option<u32>,
+        #[command(flatten)]
+        techniques: techniques::Techniques,
     },
     /// Validate a sequence of actions or a policy.
     Validate {

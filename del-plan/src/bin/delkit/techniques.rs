@@ -1,0 +1,26 @@
+//! The switches of the search's pruning techniques (`--no-relaxation` and the like): each is
+//! on by default, and each can be turned off alone to measure what it does.
+
+use clap::Args;
+use del_plan::search::PlannerConfig;
+
+/// The techniques `plan` can switch off.
+#[derive(Args, Debug, Clone, Copy, Default)]
+pub struct Techniques {
+    /// Do not try to prove the goal out of reach by the relaxation before searching (the
+    /// designated worlds no event tells apart, the atoms no usable action changes).
+    #[arg(long)]
+    pub no_relaxation: bool,
+    /// AO* keeps no memo of the states it has proved unsolvable.
+    #[arg(long)]
+    pub no_unsolvable_memo: bool,
+}
+
+impl Techniques {
+    /// `config` with these switches.
+    pub fn apply(self, config: PlannerConfig) -> PlannerConfig {
+        config
+            .with_relaxation(!self.no_relaxation)
+            .with_unsolvable_memo(!self.no_unsolvable_memo)
+    }
+}
