@@ -39,13 +39,23 @@
 //! companion `j` fires some designated event `f` (E is applicable); were `f ≠ e` (or could
 //! `y` fire any event but `e`), `i` and `j` would be separable; so `y` fires `e` alone, and
 //! `(y, e)` is in the outcome of `e` with `x'`. A sequential plan keeps every outcome in one
-//! state, so there every origin is a companion of every other.
+//! state, so there every origin is a companion of every other (separability is still what
+//! the bound pairs below need: the same event at both).
 //!
 //! Every designated world has a descendant in some outcome of an applicable action, so every
 //! policy has a leaf holding a descendant of any origin `i`, and the goal must hold (strictly)
 //! at it and at the descendants of `i`'s companions there. If the goal is not possibly true at
 //! some companion of `i`, no policy exists. Contraction merges only bisimilar worlds, which
 //! agree on every atom, so it changes none of this.
+//!
+//! Knowledge that no sequence of events can give an agent. If agent `a` relates origin `i` to a
+//! companion `j` in the initial state, and every designated event that a usable action can
+//! fire at `i` is one `a` considers possible when it happens (in every frame `a` may observe
+//! it through), then `a` relates the descendants of `i` and `j` in every state (they go
+//! through the same events, and product update relates (x, e) to (y, e) when x relates to y
+//! and e to itself). So K_a ψ can hold at a descendant of `i` only if ψ can hold at `j`'s,
+//! in any semantics, and the same for every member of E_G, C_G and, through the joint
+//! relation, D_G. These *bound* pairs only shrink as the fixed point grows.
 //!
 //! The report's pass-through with two bays no scout covers is the case in point: at the two
 //! worlds where those bays are open every survey of a covered bay reads shut, so they are
@@ -60,7 +70,7 @@
 //! [`WORK_LIMIT`] the relaxation gives up and proves nothing.
 
 use super::Semantics;
-use del_core::{EventModel, Formula, KripkeModel, WorldId};
+use del_core::{AgentId, EventModel, Formula, KripkeModel, Observability, WorldId};
 
 /// The most formula nodes the relaxation evaluates before it gives up (a few tenths of a
 /// second): it is a quick test before a search, never a search of its own.
@@ -144,6 +154,9 @@ struct Relaxation<'a> {
     may_be_false: Vec<Vec<bool>>,
     /// For each pair of origins (row-major), whether they are separable.
     separable: Vec<bool>,
+    /// For each agent and origin, the origins whose descendants the agent relates to the
+    /// origin's in every state (the bound pairs); recomputed each round, only shrinking.
+    bound: Vec<Vec<Vec<usize>>>,
     /// Formula nodes evaluated so far.
     work: usize,
 }
@@ -183,10 +196,32 @@ impl<'a> Relaxation<'a> {
         };
         let n = origins.len();
         // Too many origins to compare: all separable, which is sound and merely weaker.
-        let all_separable = conditional && n > MAX_PAIRED_WORLDS;
+        let all_separable = n > MAX_PAIRED_WORLDS;
+        let pairs_compared = !all_separable;
+        // Before the first round every related pair is bound: the rounds only remove pairs.
+        let bound = initial
+            .vocab()
+            .agents()
+            .map(|a| {
+                origins
+                    .iter()
+                    .map(|&w| {
+                        origins
+                            .iter()
+                            .enumerate()
+                            .filter(|&(_, &v)| {
+                                pairs_compared && initial.successors(a, w).binary_search(&v).is_ok()
+                            })
+                            .map(|(j, _)| j)
+                            .collect()
+                    })
+                    .collect()
+            })
+            .collect();
         Self {
             initial,
             actions,
+            bound,
             strict: semantics == Semantics::Strict,
             conditional,
             may_be_true: origins.iter().map(|&w| value(w, true)).collect(),
@@ -202,8 +237,10 @@ impl<'a> Relaxation<'a> {
         }
     }
 
+    /// Whether some action may fire different designated events at descendants of origins
+    /// `i` and `j` in one state (always, where the pairs are not compared).
     fn separable(&self, i: usize, j: usize) -> bool {
-        if !self.conditional || i == j {
+        if i == j {
             return false;
         }
         self.separable
@@ -212,9 +249,11 @@ impl<'a> Relaxation<'a> {
             .unwrap_or(true)
     }
 
-    /// The origins never told apart from origin `i` (itself included).
+    /// The origins whose descendants are in every state that holds one of origin `i`'s
+    /// (itself included): those never told apart from it, or, for sequential plans, every
+    /// origin.
     fn companions(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
-        (0..self.origins.len()).filter(move |&j| !self.separable(i, j))
+        (0..self.origins.len()).filter(move |&j| !self.conditional || !self.separable(i, j))
     }
 
     /// Grows `R` and the separable pairs to their least fixed point, or `None` past the
@@ -223,6 +262,7 @@ impl<'a> Relaxation<'a> {
         loop {
             let events = self.events()?;
             let mut changed = self.separate(&events);
+            changed |= self.unbind(&events);
             for i in 0..self.origins.len() {
                 changed |= self.close_atoms(i, &events)?;
             }
@@ -263,7 +303,7 @@ impl<'a> Relaxation<'a> {
     /// Marks the pairs of origins that some action can tell apart; returns whether any was
     /// new.
     fn separate(&mut self, events: &Events) -> bool {
-        if !self.conditional || self.separable.is_empty() {
+        if self.separable.is_empty() {
             return false;
         }
         let n = self.origins.len();
@@ -295,6 +335,81 @@ impl<'a> Relaxation<'a> {
             }
         }
         changed
+    }
+
+    /// Removes the bound pairs that no longer hold: a pair some action may tell apart (fire
+    /// different events at, even where a sequence keeps both in one state), or one
+    /// whose agent may fail to consider possible an event that a usable action can fire at
+    /// the origin. Returns whether any was removed.
+    fn unbind(&mut self, events: &Events) -> bool {
+        let n = self.origins.len();
+        let mut changed = false;
+        for a in 0..self.bound.len() {
+            let agent = AgentId::new(a);
+            for i in 0..n {
+                if self.bound[a][i].is_empty() {
+                    continue;
+                }
+                let companions: Vec<usize> = self.companions(i).collect();
+                let usable = |k: usize| companions.iter().all(|&j| events.strictly[k][j]);
+                let blind = self.actions.iter().enumerate().any(|(k, action)| {
+                    let words = action.num_events().div_ceil(64);
+                    let fires = &events.firing[k][i * words..(i + 1) * words];
+                    usable(k)
+                        && action.designated().iter().any(|e| {
+                            fires[e.index() / 64] & (1 << (e.index() % 64)) != 0
+                                && !sees_itself(action, agent, e)
+                        })
+                });
+                let before = self.bound[a][i].len();
+                if blind {
+                    self.bound[a][i].clear();
+                } else {
+                    let separable = |j: usize| self.separable(i, j);
+                    let kept: Vec<usize> = self.bound[a][i]
+                        .iter()
+                        .copied()
+                        .filter(|&j| !separable(j))
+                        .collect();
+                    self.bound[a][i] = kept;
+                }
+                changed |= self.bound[a][i].len() != before;
+            }
+        }
+        changed
+    }
+
+    /// Whether `content` may hold at every origin bound to origin `i` for each of `agents`
+    /// (for `joint`, at the origins bound for all of them together).
+    fn holds_where_bound(
+        &mut self,
+        agents: &[AgentId],
+        joint: bool,
+        content: &Formula,
+        i: usize,
+        positive: bool,
+        strict: bool,
+        value: fn(Possible) -> bool,
+    ) -> bool {
+        let mut targets: Vec<usize> = Vec::new();
+        if joint {
+            if let Some((first, rest)) = agents.split_first() {
+                targets = self.bound[first.index()][i]
+                    .iter()
+                    .copied()
+                    .filter(|j| rest.iter().all(|b| self.bound[b.index()][i].contains(j)))
+                    .collect();
+            }
+        } else {
+            for a in agents {
+                targets.extend_from_slice(&self.bound[a.index()][i]);
+            }
+            targets.sort_unstable();
+            targets.dedup();
+        }
+        targets
+            .into_iter()
+            .all(|j| value(self.eval(content, j, positive, strict)))
     }
 
     /// Closes `R[i]` under the usable actions' events that possibly fire at origin `i`;
@@ -431,30 +546,60 @@ impl<'a> Relaxation<'a> {
             | Formula::Everybody(_, f)
             | Formula::Common(_, f)
             | Formula::Distributed(_, f) => {
-                if positive && strict {
-                    // Knowledge used in a positive position must be true at the world.
-                    Possible {
-                        truth: self.eval(f, i, positive, strict).truth,
-                        falsity: true,
+                let num_agents = self.bound.len();
+                let (agents, joint) = match formula {
+                    Formula::Knows(a, _) => (smallvec::smallvec![*a], false),
+                    Formula::Distributed(g, _) => (g.members(num_agents), true),
+                    Formula::Everybody(g, _) | Formula::Common(g, _) => {
+                        (g.members(num_agents), false)
                     }
-                } else {
-                    UNKNOWN
+                    _ => unreachable!("matched above"),
+                };
+                let truth = self.holds_where_bound(
+                    &agents,
+                    joint,
+                    f,
+                    i,
+                    positive,
+                    strict,
+                    |v| v.truth,
+                )
+                    // Knowledge used in a positive position must be true at the world.
+                    && (!(positive && strict) || self.eval(f, i, positive, strict).truth);
+                Possible {
+                    truth,
+                    falsity: true,
                 }
             }
-            Formula::KnowsWhether(_, f) => {
-                if positive && strict {
-                    let holds = self.eval(f, i, positive, strict).truth;
-                    let fails = self.eval(f, i, !positive, strict).falsity;
-                    Possible {
-                        truth: holds || fails,
-                        falsity: true,
-                    }
-                } else {
-                    UNKNOWN
+            Formula::KnowsWhether(a, f) => {
+                let here = positive && strict;
+                let knows_that =
+                    self.holds_where_bound(&[*a], false, f, i, positive, strict, |v| v.truth)
+                        && (!here || self.eval(f, i, positive, strict).truth);
+                // K_a ¬ψ: ¬ψ in this polarity is the negation of ψ in the other.
+                let knows_not =
+                    self.holds_where_bound(&[*a], false, f, i, !positive, strict, |v| v.falsity)
+                        && (!here || self.eval(f, i, !positive, strict).falsity);
+                Possible {
+                    truth: knows_that || knows_not,
+                    falsity: true,
                 }
             }
             Formula::After { .. } | Formula::Announce(..) => UNKNOWN,
         }
+    }
+}
+
+/// Whether `agent` considers event `e` of `action` possible when it happens, through every
+/// frame it may observe the action by.
+fn sees_itself(action: &EventModel, agent: AgentId, e: del_core::EventId) -> bool {
+    match action.observability(agent) {
+        Observability::Fixed(_) => action
+            .fixed_frame(agent)
+            .is_some_and(|frame| frame.has_edge(e, e)),
+        // Conditional observability (or plank's choice when no condition holds) may use any
+        // of the action's frames.
+        Observability::Conditional(_) => action.frames().iter().all(|frame| frame.has_edge(e, e)),
     }
 }
 
@@ -504,26 +649,37 @@ mod tests {
 
     #[test]
     fn worlds_no_event_tells_apart_keep_a_goal_out_of_reach() {
-        let (initial, actions, goal) = task(false);
-        let found = relaxed_dead_end(&initial, &actions, &goal, Semantics::Strict, true)
-            .expect("sensing q never separates the p and the ¬p world");
-        assert_eq!(found.companions.len(), 2);
-        assert_eq!(found.blocked, WorldId::new(1));
+        let (initial, actions, _) = task(false);
+        let p = Formula::atom(AtomId::new(0));
+        let whether = Formula::knows_whether(AgentId::new(0), p);
+        for (semantics, conditional) in [
+            (Semantics::Strict, true),
+            (Semantics::Strict, false),
+            (Semantics::Lenient, true),
+        ] {
+            // Sensing q never separates the two worlds, and a relates them throughout: it
+            // never comes to know whether p, vacuously or not.
+            let found = relaxed_dead_end(&initial, &actions, &whether, semantics, conditional)
+                .expect("a never learns whether p");
+            assert_eq!(found.companions.len(), 2);
+        }
     }
 
     #[test]
     fn a_sensing_action_that_separates_them_proves_nothing() {
         let (initial, actions, goal) = task(true);
-        assert_eq!(
-            relaxed_dead_end(&initial, &actions, &goal, Semantics::Strict, true),
-            None
-        );
-        // A sequence keeps both worlds in one state, and K_a p is false at the ¬p world.
-        assert!(relaxed_dead_end(&initial, &actions, &goal, Semantics::Strict, false).is_some());
-        // Lenient knowledge may hold vacuously: nothing is proved.
-        assert_eq!(
-            relaxed_dead_end(&initial, &actions, &goal, Semantics::Lenient, false),
-            None
-        );
+        let p = Formula::atom(AtomId::new(0));
+        let whether = Formula::knows_whether(AgentId::new(0), p);
+        for semantics in [Semantics::Strict, Semantics::Lenient] {
+            for conditional in [true, false] {
+                assert_eq!(
+                    relaxed_dead_end(&initial, &actions, &whether, semantics, conditional),
+                    None
+                );
+            }
+        }
+        // K_a p cannot hold truly at the world where p is false, which every plan reaches.
+        let found = relaxed_dead_end(&initial, &actions, &goal, Semantics::Strict, true).unwrap();
+        assert_eq!(found.blocked, WorldId::new(1));
     }
 }
