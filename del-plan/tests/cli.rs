@@ -427,3 +427,46 @@ fn generate_refuses_arguments_out_of_range_by_name() {
     }
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
+
+#[test]
+fn two_uncovered_bays_are_refuted_by_the_relaxation_and_searched_without_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    let out = delkit(&[
+        "generate",
+        "pass-through",
+        "--bays",
+        "4",
+        "--scouts",
+        "2",
+        "-o",
+        d,
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let (domain, problem) = (
+        dir.path().join("domain.epddl"),
+        dir.path().join("pass-through-b4-s2-c1.epddl"),
+    );
+    let refuted = json(&with_task(
+        "plan",
+        &domain,
+        &problem,
+        &["--json", "--quiet"],
+    ));
+    assert_eq!(refuted["status"], "unsolvable");
+    let reason = refuted["reason"].as_str().unwrap();
+    assert!(
+        reason.contains("relaxation") && reason.contains("w2"),
+        "{reason}"
+    );
+    assert_eq!(refuted["stats"]["expansions"], 0);
+    let searched = json(&with_task(
+        "plan",
+        &domain,
+        &problem,
+        &["--json", "--quiet", "--no-relaxation"],
+    ));
+    assert_eq!(searched["status"], "unsolvable");
+    assert!(searched["stats"]["expansions"].as_u64().unwrap() > 0);
+    assert!(!searched["reason"].as_str().unwrap().contains("relaxation"));
+}

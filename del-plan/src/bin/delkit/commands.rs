@@ -10,7 +10,7 @@ use del_plan::ground_json::{self, JsonTask};
 use del_plan::ground_task::GroundTask;
 use del_plan::policy::Policy;
 use del_plan::search::{
-    strict_dead_end, Outcome, Planner, PlannerConfig, Semantics, Stats, Strategy,
+    relaxed_dead_end, strict_dead_end, Outcome, Planner, PlannerConfig, Semantics, Stats, Strategy,
 };
 use del_plan::validate::{
     validate_policy, validate_sequence, Step, VacuousStep, ValidateError, Validation,
@@ -432,6 +432,37 @@ fn unsolvable_reason(task: &GroundTask, strategy: Strategy, config: PlannerConfi
                 "unsolvable: the goal needs {agent}'s knowledge at the designated worlds, \
                  where {agent} considers no world possible, and no action can change that \
                  (--lenient accepts vacuous knowledge)"
+            );
+        }
+    }
+    if config.relaxation() {
+        let refuted = relaxed_dead_end(
+            &task.initial,
+            task.actions.iter().map(|a| &**a),
+            &task.goal,
+            config.semantics(),
+            !strategy.is_sequential(),
+        );
+        if let Some(proof) = refuted {
+            let name = |w| task.initial.world_name(w).into_owned();
+            let others: Vec<String> = proof
+                .companions
+                .iter()
+                .filter(|&&w| w != proof.blocked)
+                .map(|&w| name(w))
+                .collect();
+            let why = if strategy.is_sequential() {
+                "a sequence keeps it in one state with every other designated world".to_owned()
+            } else if others.is_empty() {
+                "no action that can apply there makes it hold".to_owned()
+            } else {
+                format!("no event tells it apart from {}", others.join(", "))
+            };
+            return format!(
+                "unsolvable: the goal cannot hold at the descendants of the designated world {} \
+                 ({why}): proved by the relaxation before any search (--no-relaxation searches \
+                 instead)",
+                name(proof.blocked),
             );
         }
     }
