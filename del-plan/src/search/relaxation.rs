@@ -379,18 +379,9 @@ impl<'a> Relaxation<'a> {
         changed
     }
 
-    /// Whether `content` may hold at every origin bound to origin `i` for each of `agents`
-    /// (for `joint`, at the origins bound for all of them together).
-    fn holds_where_bound(
-        &mut self,
-        agents: &[AgentId],
-        joint: bool,
-        content: &Formula,
-        i: usize,
-        positive: bool,
-        strict: bool,
-        value: fn(Possible) -> bool,
-    ) -> bool {
+    /// The origins bound to origin `i` for each of `agents` (for `joint`, those bound for
+    /// all of them together): where what they know at `i`'s descendants must hold too.
+    fn bound_origins(&self, agents: &[AgentId], joint: bool, i: usize) -> Vec<usize> {
         let mut targets: Vec<usize> = Vec::new();
         if joint {
             if let Some((first, rest)) = agents.split_first() {
@@ -408,8 +399,6 @@ impl<'a> Relaxation<'a> {
             targets.dedup();
         }
         targets
-            .into_iter()
-            .all(|j| value(self.eval(content, j, positive, strict)))
     }
 
     /// Closes `R[i]` under the usable actions' events that possibly fire at origin `i`;
@@ -555,15 +544,10 @@ impl<'a> Relaxation<'a> {
                     }
                     _ => unreachable!("matched above"),
                 };
-                let truth = self.holds_where_bound(
-                    &agents,
-                    joint,
-                    f,
-                    i,
-                    positive,
-                    strict,
-                    |v| v.truth,
-                )
+                let truth = self
+                    .bound_origins(&agents, joint, i)
+                    .into_iter()
+                    .all(|j| self.eval(f, j, positive, strict).truth)
                     // Knowledge used in a positive position must be true at the world.
                     && (!(positive && strict) || self.eval(f, i, positive, strict).truth);
                 Possible {
@@ -573,13 +557,16 @@ impl<'a> Relaxation<'a> {
             }
             Formula::KnowsWhether(a, f) => {
                 let here = positive && strict;
-                let knows_that =
-                    self.holds_where_bound(&[*a], false, f, i, positive, strict, |v| v.truth)
-                        && (!here || self.eval(f, i, positive, strict).truth);
+                let bound = self.bound_origins(&[*a], false, i);
+                let knows_that = bound
+                    .iter()
+                    .all(|&j| self.eval(f, j, positive, strict).truth)
+                    && (!here || self.eval(f, i, positive, strict).truth);
                 // K_a ¬ψ: ¬ψ in this polarity is the negation of ψ in the other.
-                let knows_not =
-                    self.holds_where_bound(&[*a], false, f, i, !positive, strict, |v| v.falsity)
-                        && (!here || self.eval(f, i, !positive, strict).falsity);
+                let knows_not = bound
+                    .iter()
+                    .all(|&j| self.eval(f, j, !positive, strict).falsity)
+                    && (!here || self.eval(f, i, !positive, strict).falsity);
                 Possible {
                     truth: knows_that || knows_not,
                     falsity: true,

@@ -451,18 +451,25 @@ fn unsolvable_reason(task: &GroundTask, strategy: Strategy, config: PlannerConfi
                 .filter(|&&w| w != proof.blocked)
                 .map(|&w| name(w))
                 .collect();
-            let why = if strategy.is_sequential() {
-                "a sequence keeps it in one state with every other designated world".to_owned()
-            } else if others.is_empty() {
+            let proved = "proved by the relaxation before any search (--no-relaxation \
+                          searches instead)";
+            let world = name(proof.blocked);
+            if strategy.is_sequential() {
+                return format!(
+                    "unsolvable: no action sequence reaches the goal: it cannot hold at the \
+                     descendants of the designated world {world}, which a sequence keeps in one \
+                     state with every other designated world ({proved}); a conditional policy \
+                     may still exist (--strategy aostar)"
+                );
+            }
+            let why = if others.is_empty() {
                 "no action that can apply there makes it hold".to_owned()
             } else {
                 format!("no event tells it apart from {}", others.join(", "))
             };
             return format!(
-                "unsolvable: the goal cannot hold at the descendants of the designated world {} \
-                 ({why}): proved by the relaxation before any search (--no-relaxation searches \
-                 instead)",
-                name(proof.blocked),
+                "unsolvable: the goal cannot hold at the descendants of the designated world \
+                 {world} ({why}): {proved}"
             );
         }
     }
