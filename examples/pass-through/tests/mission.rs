@@ -124,24 +124,59 @@ fn the_t3_world_crosses_the_bay_its_scout_saw_free() {
     }
 }
 
-/// The drift case (Sections 8 and 13): the carrier maps at its drifting odometry's poses; its
-/// own map draws rack cells inside t2's corridor, a bay it knows open by elimination. The run
-/// still reaches the dock, and the contradiction is logged for t2 with its cell count.
+/// The drift case (Sections 8 and 13): the carrier maps at its drifting odometry's poses. Its
+/// own map reproduces the report's Section 8: the lane's rack ends drawn in place at the south
+/// end and sliding west as it drives north (the report: 0.3 m at y = -12, 0.45 m at y = -9);
+/// inside t2, a bay it knows open by elimination, it draws a wall. The run still reaches the
+/// dock, and the contradiction is logged for t2 with its cell count and what it cost W.
 #[test]
 #[cfg_attr(
     debug_assertions,
     ignore = "drives the simulator: run in release (make mission-test)"
 )]
 fn the_drifted_carrier_logs_seen_versus_told_in_t2_and_docks() {
+    use pass_through::executor::{Mission, MissionConfig};
+    use pass_through::run::{write_outputs, RunInputs};
+    use pass_through::sim::{OdometryNoise, SimConfig, Simulator};
+    use pass_through::slam::{face_drift, WallFace};
+    use pass_through::world::World;
+
     let layout = Layout::report();
     let world = layout.world_named("t2").unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let options = RunOptions {
-        drift: true,
-        out: Some(dir.path().to_owned()),
-        ..RunOptions::default()
+    let sim_config = SimConfig::new().with_odometry_noise(OdometryNoise::drifted());
+    let mut sim = Simulator::new(&layout, world, sim_config).unwrap();
+    let mut mission = Mission::new(&layout, MissionConfig::new().with_carrier_drift()).unwrap();
+    let mut observations = sim.observe();
+    while mission.finish().is_none() {
+        let commands = mission.step(&observations);
+        observations = sim.step(&commands).unwrap();
+    }
+    // Where the carrier's own map draws the lane's rack ends (x = -1.5 facing east, x = 1.5
+    // facing west): the mean westward shift of the two faces of each storage row.
+    let own = mission.knowledge(layout.carrier()).own();
+    let thresholds = del_grid::Thresholds::default();
+    let west_shift = |y: f64| {
+        let face = |x: f64, normal: f64| {
+            let f = WallFace::new((x, y - 0.44), (x, y + 0.44), (normal, 0.0));
+            face_drift(own, layout.floor_plan(), &thresholds, &f, 1.2).unwrap()
+        };
+        0.5 * (-face(-1.5, 1.0) + face(1.5, -1.0))
     };
-    let summary = run_world(&layout, world, &options).unwrap();
+    let (south, middle, north) = (west_shift(-18.0), west_shift(-12.0), west_shift(-9.0));
+    assert!(south.abs() <= 0.1, "in place at y = -18: {south}");
+    assert!((0.15..0.5).contains(&middle), "y = -12: {middle}");
+    assert!(
+        north > middle && north < 0.7,
+        "y = -9: {north} after {middle}"
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    let inputs = RunInputs {
+        open: Some(world),
+        seed: 0,
+        wall_s: 1.0,
+    };
+    let summary = write_outputs(dir.path(), &layout, &mission, &inputs).unwrap();
     check(&summary, "t2");
     assert!(summary.finish.contradictions > 0, "{:?}", summary.finish);
     let log = std::fs::read_to_string(dir.path().join("run.jsonl")).unwrap();
@@ -152,11 +187,23 @@ fn the_drifted_carrier_logs_seen_versus_told_in_t2_and_docks() {
         .collect();
     assert!(!t2.is_empty(), "no contradiction logged in t2");
     assert!(t2.iter().all(|e| e["data"]["cells"].as_u64().unwrap() > 0));
+    // The largest count is the one the summary reports, and the wall cost W cells of the bay.
+    let last = t2.last().unwrap();
+    assert_eq!(
+        last["data"]["cells"].as_u64().unwrap() as usize,
+        summary.finish.contradictions
+    );
+    let (now, then) = (
+        last["data"]["bay_cells_in_w"].as_u64().unwrap(),
+        last["data"]["bay_cells_in_w_at_start"].as_u64().unwrap(),
+    );
+    assert!(now < then, "{now} of {then}");
     for file in [
         "summary.json",
         "policy.dot",
         "region.png",
         "carrier-knowledge.png",
+        "contradiction-t2.png",
     ] {
         assert!(dir.path().join(file).exists(), "{file}");
     }

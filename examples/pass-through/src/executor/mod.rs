@@ -47,7 +47,7 @@ pub use epistemic::{Applied, EpistemicState};
 pub use error::{MissionError, MissionErrorKind};
 pub use log::{Finish, MissionEvent, TableRow};
 pub use plan::{MissionAction, MissionPlan, DOMAIN, PROBLEM};
-pub use record::{ExchangeSnapshot, Record, RouteSnapshot, SurveySnapshot};
+pub use record::{ContradictionSnapshot, ExchangeSnapshot, Record, RouteSnapshot, SurveySnapshot};
 pub use route::{evaluate_route, lifted_bays, RouteQuery};
 pub use survey::AGREEING_UPDATES;
 pub use timing::Timings;

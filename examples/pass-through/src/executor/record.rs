@@ -1,6 +1,7 @@
 //! What a mission keeps of its own course for the figures (the report's Figures 2 to 5): each
 //! scout's own map as it stood when its survey decided, the receiver's knowledge map just before
-//! and just after each exchange, and every evaluation of W with the moment it was made.
+//! and just after each exchange, every evaluation of W with the moment it was made, and the
+//! carrier's own map when its sight contradicted what it knew.
 
 use del_grid::{KnowledgeMap, OccupancyGrid, Pose2, RegionReading};
 
@@ -48,6 +49,23 @@ pub struct RouteSnapshot {
     pub query: RouteQuery,
 }
 
+/// The carrier's own map when a seen-versus-told contradiction last grew (Figure 5).
+#[derive(Clone, Debug)]
+pub struct ContradictionSnapshot {
+    /// The bay it knows open and its own map draws a wall in.
+    pub bay: BayId,
+    /// Its own map on the plan's grid.
+    pub own: OccupancyGrid,
+    /// Its SLAM track up to then.
+    pub track: Vec<Pose2>,
+    /// Occupied corridor cells of the bay in its own map.
+    pub cells: usize,
+    /// The bay's cells in W now, and when the crossing began.
+    pub in_w: Option<usize>,
+    /// The bay's cells in W at the crossing's evaluation.
+    pub in_w_at_start: Option<usize>,
+}
+
 /// Everything kept for the figures, in the order it happened.
 #[derive(Clone, Debug, Default)]
 pub struct Record {
@@ -57,6 +75,8 @@ pub struct Record {
     pub exchanges: Vec<ExchangeSnapshot>,
     /// Each evaluation of W.
     pub routes: Vec<RouteSnapshot>,
+    /// The last growth of a seen-versus-told contradiction, if there was one.
+    pub contradiction: Option<ContradictionSnapshot>,
 }
 
 impl Record {

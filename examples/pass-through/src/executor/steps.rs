@@ -8,7 +8,7 @@ use serde_json::json;
 use super::cross::Cross;
 use super::epistemic::Applied;
 use super::log::TableRow;
-use super::record::{ExchangeSnapshot, RouteSnapshot, SurveySnapshot};
+use super::record::{ContradictionSnapshot, ExchangeSnapshot, RouteSnapshot, SurveySnapshot};
 use super::route::{evaluate_route, lifted_bays, RouteQuery};
 use super::timing::timed;
 use super::{Activity, Mission};
@@ -420,7 +420,9 @@ impl Mission {
     /// knows open, its own map may draw a wall inside the corridor (drift). Each time the own
     /// map is read, occupied corridor cells of a bay the model says the carrier knows open are
     /// a contradiction between what it saw and what it was told; the largest count per bay is
-    /// kept and logged when first seen and whenever it grows, never merged silently.
+    /// kept and logged when first seen and whenever it grows, never merged silently, with what
+    /// it costs the route (Figure 5: the bay's cells left in W now, against those in W when
+    /// the crossing began), and the carrier's own map at that moment is kept for the figures.
     pub(super) fn seen_versus_known(&mut self, carrier: RobotId) {
         self.robots[carrier.index()].sync();
         let name = self.robots[carrier.index()].name.clone();
@@ -430,21 +432,75 @@ impl Mission {
                 continue;
             }
             let own = self.robots[carrier.index()].node.read_own(bay);
-            let seen = &mut self.seen_contradictions[bay.index()];
-            if own.occupied > *seen {
-                *seen = own.occupied;
-                self.event(
-                    Some(carrier),
-                    None,
-                    "contradiction",
-                    format!(
-                        "seen versus told in {bay_name}: the carrier's own map reads {} occupied corridor cells in a bay it knows open ({})",
-                        own.occupied,
-                        own.describe("corridor")
-                    ),
-                    json!({"bay": bay_name, "sender": "model", "cells": own.occupied}),
-                );
+            if own.occupied <= self.seen_contradictions[bay.index()] {
+                continue;
             }
+            self.seen_contradictions[bay.index()] = own.occupied;
+            let in_w = self.bay_cells_in_w(carrier, bay);
+            let interior = self.layout.plan().interior(bay);
+            let at_start = self
+                .record
+                .routes
+                .last()
+                .map(|r| cells_in(&r.query.region, interior));
+            let robot = &self.robots[carrier.index()];
+            self.record.contradiction = Some(ContradictionSnapshot {
+                bay,
+                own: robot.node.own().clone(),
+                track: robot.slam.track().iter().map(|t| t.pose).collect(),
+                cells: own.occupied,
+                in_w,
+                in_w_at_start: at_start,
+            });
+            let cost = match (in_w, at_start) {
+                (Some(now), Some(then)) => {
+                    format!("; W holds {now} of the bay's cells, {then} when the crossing began")
+                }
+                _ => String::new(),
+            };
+            self.event(
+                Some(carrier),
+                None,
+                "contradiction",
+                format!(
+                    "seen versus told in {bay_name}: the carrier's own map reads {} occupied corridor cells in a bay it knows open ({}){cost}",
+                    own.occupied,
+                    own.describe("corridor")
+                ),
+                json!({"bay": bay_name, "sender": "model", "cells": own.occupied,
+                       "bay_cells_in_w": in_w, "bay_cells_in_w_at_start": at_start}),
+            );
         }
     }
+
+    /// The cells of `bay`'s interior in W as the carrier's knowledge map stands now (no
+    /// grounding is checked: Proposition 2's hypothesis, no bay observed occupied, is what the
+    /// contradiction breaks).
+    fn bay_cells_in_w(&mut self, carrier: RobotId, bay: BayId) -> Option<usize> {
+        let carrier_name = self.robots[carrier.index()].name.clone();
+        let open_at: Vec<Vec<bool>> = self
+            .layout
+            .bay_ids()
+            .map(|b| self.state.open_at(&self.layout.bay(b).name))
+            .collect();
+        let robot = &self.robots[carrier.index()];
+        let (layout, model) = (&self.layout, self.state.model());
+        let query = timed(&mut self.mu_time, || {
+            evaluate_route(
+                layout,
+                robot.node.knowledge().fused(),
+                model,
+                &carrier_name,
+                &open_at,
+                None,
+            )
+        });
+        let interior = layout.plan().interior(bay);
+        query.ok().map(|q| cells_in(&q.region, interior))
+    }
+}
+
+/// The cells of `region` (a bay's interior) that W holds.
+fn cells_in(w: &del_mu::GridLayer, region: &del_grid::Region) -> usize {
+    region.cells().filter(|c| w.get(c.x, c.y)).count()
 }

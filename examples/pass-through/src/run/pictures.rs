@@ -12,6 +12,9 @@
 //!   last evaluation, at the crossing): the winning region W coloured by the Kleene stage at
 //!   which each cell entered it, the bays the formula lifted outlined in cyan, the witness
 //!   route drawn (Figure 4);
+//! - `contradiction-<bay>.png`: the carrier's own map when its seen-versus-told contradiction
+//!   last grew, with its track, the bay's true walls outlined in blue over where its map puts
+//!   them (Figure 5; only when there was one, as with `--drift`);
 //! - `<robot>-own-map.png` and `carrier-knowledge.png`: every own map with its track, and the
 //!   carrier's knowledge map by source, at the end of the run (Figures 2 and 3 at the end).
 
@@ -35,6 +38,8 @@ const SOURCES: [Rgb; 4] = [
 const LIFTED: Rgb = [0, 200, 220];
 /// The witness route.
 const ROUTE: Rgb = [214, 39, 40];
+/// Where the layout puts a bay's walls (Figure 5's blue).
+const TRUE_WALL: Rgb = [31, 119, 180];
 /// Pixels per cell.
 const SCALE: usize = 2;
 
@@ -154,6 +159,15 @@ pub fn write_figures(
     }
     if let Some(route) = mission.last_route() {
         save(region_picture(layout, route), "region.png".into())?;
+    }
+    if let Some(c) = &record.contradiction {
+        let mut picture = map_with_track(&c.own, &c.track, SCALE);
+        picture.outline(layout.plan().interior(c.bay), TRUE_WALL);
+        picture.outline(layout.plan().corridor(c.bay), CORRIDOR);
+        save(
+            picture,
+            format!("contradiction-{}.png", layout.bay(c.bay).name),
+        )?;
     }
     for (i, robot) in layout.robots().iter().enumerate() {
         let id = RobotId::new(i as u32);
