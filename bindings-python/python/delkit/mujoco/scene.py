@@ -32,6 +32,8 @@ LIDAR_GROUPS = (GROUP_SOLID, GROUP_ROBOT)
 # base is stopped by its footprint, as in the Rust simulator, and never by a wheel.
 _FLOOR_BITS = 1
 _BODY_BITS = 2
+# How far off a chassis' contacts are listed (the bumper's range), metres.
+_BUMPER_RANGE = 0.01
 
 
 @dataclass(frozen=True)
@@ -197,13 +199,11 @@ def control_period(scene: Mapping[str, Any]) -> float:
     return _period(scene, "control_period")
 
 
-#: MuJoCo steps per physics step. At the Rust simulator's 10 ms the wheels' and casters' soft
-#: contacts chatter (the carrier driving straight at 0.5 m/s, no turn commanded: speed error
-#: σ 0.017 m/s, turn rate σ 0.06 rad/s, with ``implicit`` still 0.006 / 0.006); at 5 ms they
-#: are quiet (σ 0.0007 m/s, 0.0001 rad/s). So MuJoCo integrates at half the physics step, and
-#: everything the Rust simulator does per physics step (odometry, contact, the bumper) is done
-#: per physics step here too, every second MuJoCo step.
-SUBSTEPS = 2
+#: MuJoCo steps per physics step: one, MuJoCo's timestep is the Rust simulator's physics step
+#: (10 ms). The wheels' armature (see ``_robot_xml``) is what makes that stable: with bare
+#: wheels the carrier driving straight at 0.5 m/s chattered at 10 ms (speed error σ 0.017 m/s,
+#: turn rate σ 0.06 rad/s) and needed 5 ms; with the armature both are below 1e-4 at 10 ms.
+SUBSTEPS = 1
 
 
 def _f(*values: float) -> str:
@@ -286,6 +286,10 @@ def _robot_xml(robot: Mapping[str, Any], index: int, h: float) -> tuple[str, str
         f'      <geom name={q(name + "_chassis")} type="cylinder" '
         f'size="{_f(radius, (top - bottom) / 2)}" pos="{_f(0, 0, chassis_z)}" '
         f'mass="{_f(w.chassis_mass)}" contype="{_BODY_BITS}" conaffinity="{_BODY_BITS}" '
+        # Contacts are listed from 1 cm off (margin) but push only on touching (gap): the
+        # bumper, read once a control period, then sees a base that bounced off a rack by a
+        # few millimetres as held, as it is.
+        f'margin="{_f(_BUMPER_RANGE)}" gap="{_f(_BUMPER_RANGE)}" '
         f'group="{GROUP_ROBOT}" rgba="{colour}"/>\n'
         # A heading mark on the lid, for films (visual only).
         f'      <geom name={q(name + "_heading")} type="box" size="{_f(radius * 0.45, 0.015, 0.004)}" '

@@ -8,8 +8,8 @@ at the lidar's rate, a scan), in the dict formats of the contract (those of Rust
 tell the two apart except by what the physics does.
 
 What it simulates as the Rust simulator does, from the numbers the scene carries: the control
-period and the physics step (integrated in :data:`~delkit.mujoco.scene.SUBSTEPS` MuJoCo steps,
-see there why), the velocity limits (a command saturates at them, as a motor controller does),
+period and the physics step (MuJoCo's timestep, in :data:`~delkit.mujoco.scene.SUBSTEPS`
+MuJoCo steps, see there), the velocity limits (a command saturates at them, as a motor controller does),
 the lidar (:class:`~delkit.mujoco.lidar.Lidar`: beams, range, rate, range noise and dropout)
 and the odometry's drift model (:class:`~delkit.mujoco.odometry.WheelOdometry`); each robot's
 odometry and lidar draw from their own seeded streams, so a run is reproduced by its seed. What
@@ -17,9 +17,9 @@ it simulates differently is the base: wheels on hinges, turned by velocity actua
 on a floor with friction, so that a base accelerates, can stall against a rack, and odometry
 reads what the wheels turned.
 
-The bumper reports that the base was asked to move and could not: during a physics step its
-chassis touched something (a wall, a rack, a load, another robot) and it made less than half
-the progress its command asked for.
+The bumper reports that the base was asked to move and could not: at the end of the control
+period its chassis touches something (a wall, a rack, a load, another robot) and it made less
+than half the progress its command asked for during the period.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ import numpy as np
 from delkit.mujoco.check import SceneError, check_scene, scene_deviation
 from delkit.mujoco.lidar import Lidar
 from delkit.mujoco.odometry import WheelOdometry, wrap_angle
-from delkit.mujoco.scene import SUBSTEPS, build_mjcf, control_period, wheels_of
+from delkit.mujoco.scene import _BUMPER_RANGE, SUBSTEPS, build_mjcf, control_period, wheels_of
 from delkit.mujoco.scene import physics_step as physics_step_of
 
 _TOLERANCE = 1e-9  # how close the lidar's period must be to a whole number of control periods
@@ -255,35 +255,36 @@ class MujocoWorld:
         for i, v, w in self._check(commands):
             self._bases[i].command = (v, w)
         m, d = self.model, self.data
-        physics = 0.0
         d.ctrl[self._act] = [s for b in self._bases for s in b.wheel_speeds()]
-        # The forward distance each base is asked to make in one physics step (saturated).
+        # The forward distance each base is asked to make in the period (saturated).
         want = np.array(
             [min(max(b.command[0], -b.max_linear), b.max_linear) for b in self._bases]
-        ) * (self.control_period / self.physics_steps)
+        ) * self.control_period
+        before = d.xpos[self._bodies, :2].copy()
+        tick = _clock.perf_counter()
+        # The whole period in one call: the physics steps of the Rust simulator, in MuJoCo.
+        mujoco.mj_step(m, d, nstep=self.physics_steps * SUBSTEPS)
+        self.timings["physics"] += _clock.perf_counter() - tick
+        # The encoders are read once a period (a base's odometry at 20 Hz) and integrated
+        # through the drift model; its noise is a random walk in distance, so reading once a
+        # period draws the same spread as once a physics step.
+        angles = d.qpos[self._qpos]
+        rolled = ((angles - self._angles) * self._radius).tolist()
+        self._angles = angles
+        for k, base in enumerate(self._bases):
+            base.odometry.advance(rolled[2 * k], rolled[2 * k + 1])
         bumped = np.zeros(len(self._bases), dtype=bool)
-        for _ in range(self.physics_steps):
-            before = d.xpos[self._bodies, :2].copy()
-            tick = _clock.perf_counter()
-            mujoco.mj_step(m, d, nstep=SUBSTEPS)
-            physics += _clock.perf_counter() - tick
-            angles = d.qpos[self._qpos]
-            rolled = ((angles - self._angles) * self._radius).tolist()
-            self._angles = angles
-            for k, base in enumerate(self._bases):
-                base.odometry.advance(rolled[2 * k], rolled[2 * k + 1])
-            touching = self._touching()
-            if touching is not None:
-                after = d.xpos[self._bodies, :2]
-                heading = d.xmat[self._bodies][:, [0, 3]]  # the body's x axis in the plane
-                progress = ((after - before) * heading).sum(axis=1)
-                stalled = (want != 0.0) & (progress * np.sign(want) < 0.5 * np.abs(want))
-                bumped |= touching & stalled
+        if self._touching() is not None:
+            after = d.xpos[self._bodies, :2]
+            heading = d.xmat[self._bodies][:, [0, 3]]  # the body's x axis in the plane
+            progress = ((after - before) * heading).sum(axis=1)
+            stalled = (want != 0.0) & (progress * np.sign(want) < 0.5 * np.abs(want))
+            if stalled.any():
+                bumped = stalled & self._touching_ahead(np.sign(want), heading)
         for base, b in zip(self._bases, bumped):
             base.bumped = bool(b)
         self._steps += 1
         out = self._observations(with_scans=self._steps % self.steps_per_scan == 0)
-        self.timings["physics"] += physics
         self.timings["world"] += _clock.perf_counter() - started
         return out
 
@@ -366,6 +367,23 @@ class MujocoWorld:
         marks[d.contact.geom2] = True
         touching = marks[self._chassis]
         return touching if touching.any() else None
+
+    def _touching_ahead(self, direction: np.ndarray, heading: np.ndarray) -> np.ndarray:
+        """Which robots' chassis touch something on the side they are driving to (ahead when
+        driving forward, behind when backing): a base backing off a rack it touches is not
+        held by it."""
+        d = self.data
+        ahead = np.zeros(len(self._bases), dtype=bool)
+        index = {g: k for k, g in enumerate(self._chassis.tolist())}
+        for c in d.contact:
+            if c.dist > _BUMPER_RANGE:
+                continue
+            for g in (c.geom1, c.geom2):
+                k = index.get(int(g))
+                if k is not None and direction[k] != 0.0:
+                    offset = c.pos[:2] - d.xpos[self._bodies[k], :2]
+                    ahead[k] |= float(offset @ heading[k]) * direction[k] > 0.0
+        return ahead
 
     def _yaw(self, body: int) -> float:
         w, x, y, z = self.data.xquat[body]
