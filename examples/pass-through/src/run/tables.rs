@@ -4,7 +4,8 @@ use std::fmt::Write as _;
 
 use super::RunSummary;
 
-/// Table 4: one run, as it reported each action, and the model after it.
+/// Table 4: one run, as it reported each action, and the model after it; then how it ended and
+/// the wall time's shares (planning, SLAM, fusion, μ, navigation, and the rest).
 pub fn table_4(run: &RunSummary) -> String {
     let mut text = format!(
         "Table 4: the open = {} world, as the run reported it\n",
@@ -36,6 +37,12 @@ pub fn table_4(run: &RunSummary) -> String {
         run.wall_s,
         f.reason.as_deref().map(|r| format!("; {r}")).unwrap_or_default()
     );
+    let shares: Vec<String> = run
+        .time_shares
+        .iter()
+        .map(|(part, share)| format!("{part} {:.0} %", 100.0 * share))
+        .collect();
+    let _ = writeln!(text, "wall time: {}", shares.join(", "));
     text
 }
 
