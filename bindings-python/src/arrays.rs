@@ -111,7 +111,10 @@ pub fn python_shape(shape: &[usize]) -> String {
     }
 }
 
-/// A new read-only numpy array of `shape` holding `values` (row-major), without a copy.
+/// A new read-only numpy array of `shape` holding `values` (row-major): the vector becomes
+/// the array's buffer (numpy's data pointer is the vector's memory, owned by the array from
+/// then on), so nothing is copied. Producers build `values` in its final type and order in
+/// one pass (`MuResult::to_bools`, `stages_with`), so there is no intermediate array either.
 pub fn to_numpy<'py, T: Element>(
     py: Python<'py>,
     values: Vec<T>,

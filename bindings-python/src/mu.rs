@@ -32,23 +32,49 @@ struct Request {
     config: Config,
 }
 
-impl Request {
-    /// The domain of the request: the state's worlds, the atoms, the epistemic atoms.
-    fn domain(&self) -> Result<Domain<'_>> {
-        let mut domain = match &self.model {
-            Some(model) => Domain::with_model(self.width, self.height, model)?,
-            None => Domain::new(self.width, self.height)?,
+/// The domain of a request: the state's worlds, the atoms (moved in, not copied), the
+/// epistemic atoms.
+fn domain<'m>(
+    width: usize,
+    height: usize,
+    model: Option<&'m KripkeModel>,
+    atoms: Vec<(String, AtomLayers)>,
+    epistemic: &[(String, del_core::Formula)],
+) -> Result<Domain<'m>> {
+    let mut domain = match model {
+        Some(model) => Domain::with_model(width, height, model)?,
+        None => Domain::new(width, height)?,
+    };
+    for (name, layers) in atoms {
+        match layers {
+            AtomLayers::Uniform(layer) => domain.add_layer(&name, layer)?,
+            AtomLayers::PerWorld(layers) => domain.add_per_world(&name, layers)?,
         };
-        for (name, layers) in &self.atoms {
-            match layers {
-                AtomLayers::Uniform(layer) => domain.add_layer(name, layer.clone())?,
-                AtomLayers::PerWorld(layers) => domain.add_per_world(name, layers.clone())?,
-            };
-        }
-        for (name, formula) in &self.epistemic {
-            domain.add_epistemic(name, formula)?;
-        }
-        Ok(domain)
+    }
+    for (name, formula) in epistemic {
+        domain.add_epistemic(name, formula)?;
+    }
+    Ok(domain)
+}
+
+impl Request {
+    /// The domain of the request, consuming its atoms; the formula and the configuration are
+    /// handed back beside it.
+    fn evaluate_with<T>(
+        self,
+        evaluate: impl FnOnce(&MuFormula, &Domain<'_>, &Config) -> Result<T>,
+    ) -> Result<T> {
+        let Request {
+            formula,
+            width,
+            height,
+            atoms,
+            epistemic,
+            model,
+            config,
+        } = self;
+        let domain = domain(width, height, model.as_deref(), atoms, &epistemic)?;
+        evaluate(&formula, &domain, &config)
     }
 }
 
@@ -193,11 +219,12 @@ fn request(
 }
 
 fn compute(request: Request, reference: bool) -> Result<del_mu::MuResult> {
-    let domain = request.domain()?;
-    Ok(if reference {
-        del_mu::reference::evaluate(&request.formula, &domain, &request.config)?
-    } else {
-        Evaluator::new(request.config).evaluate(&request.formula, &domain)?
+    request.evaluate_with(|formula, domain, config| {
+        Ok(if reference {
+            del_mu::reference::evaluate(formula, domain, config)?
+        } else {
+            Evaluator::new(*config).evaluate(formula, domain)?
+        })
     })
 }
 
@@ -271,19 +298,20 @@ pub fn _time_rust_evaluate(
 ) -> Result<f64> {
     let request = request(formula, atoms, state, epistemic, connectivity)?;
     detached(py, move || {
-        let domain = request.domain()?;
-        let evaluator = Evaluator::new(request.config);
-        let mut times: Vec<f64> = (0..runs.max(1))
-            .map(|_| {
-                let start = std::time::Instant::now();
-                let result = evaluator.evaluate(&request.formula, &domain);
-                let elapsed = start.elapsed().as_secs_f64();
-                drop(std::hint::black_box(result));
-                elapsed
-            })
-            .collect();
-        times.sort_by(f64::total_cmp);
-        Ok(times[times.len() / 2])
+        request.evaluate_with(|formula, domain, config| {
+            let evaluator = Evaluator::new(*config);
+            let mut times: Vec<f64> = (0..runs.max(1))
+                .map(|_| {
+                    let start = std::time::Instant::now();
+                    let result = evaluator.evaluate(formula, domain);
+                    let elapsed = start.elapsed().as_secs_f64();
+                    drop(std::hint::black_box(result));
+                    elapsed
+                })
+                .collect();
+            times.sort_by(f64::total_cmp);
+            Ok(times[times.len() / 2])
+        })
     })
 }
 
@@ -311,7 +339,9 @@ impl MuResult {
     #[getter]
     fn region(&self, py: Python<'_>) -> Result<Py<PyAny>> {
         let array = self.region.get_or_try_init(py, || {
-            arrays::to_numpy(py, self.inner.to_bools(), &self.shape()).map(Bound::unbind)
+            let inner = &self.inner;
+            let cells = detached(py, || Ok(inner.to_bools()))?;
+            arrays::to_numpy(py, cells, &self.shape()).map(Bound::unbind)
         })?;
         Ok(array.clone_ref(py))
     }
@@ -322,15 +352,12 @@ impl MuResult {
     #[getter]
     fn stage(&self, py: Python<'_>) -> Result<Py<PyAny>> {
         let array = self.stage.get_or_try_init(py, || {
-            // 0 (no stage) becomes −1 and every other stage keeps its value; the collect
-            // reuses the vector's allocation. Stages are at most the number of cells, below
-            // 2^31.
-            let stages: Vec<i32> = self
-                .inner
-                .stages_unpadded()
-                .into_iter()
-                .map(|s| (s as i32) | -i32::from(s == 0))
-                .collect();
+            let inner = &self.inner;
+            // 0 (no stage) becomes −1 and every other stage keeps its value. Stages are at
+            // most the number of cells, below 2^31.
+            let stages = detached(py, || {
+                Ok(inner.stages_with(|s| (s as i32) | -i32::from(s == 0)))
+            })?;
             arrays::to_numpy(py, stages, &self.shape()).map(Bound::unbind)
         })?;
         Ok(array.clone_ref(py))

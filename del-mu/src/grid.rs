@@ -79,15 +79,7 @@ impl GridLayer {
         if cells.len() != width.checked_mul(height)? {
             return None;
         }
-        let bits = cells
-            .chunks(64)
-            .map(|chunk| {
-                chunk
-                    .iter()
-                    .enumerate()
-                    .fold(0u64, |word, (k, &cell)| word | (u64::from(cell) << k))
-            })
-            .collect();
+        let bits = cells.chunks(64).map(pack_word).collect();
         Some(Self {
             width,
             height,
@@ -175,6 +167,22 @@ impl fmt::Debug for GridLayer {
     }
 }
 
+/// Up to 64 cells as the bits of a word, cell `k` at bit `k`: eight at a time, the eight
+/// bytes (each 0 or 1) read as one integer and their low bits gathered into one byte by a
+/// multiplication (bit `k` of the top byte of `bytes · 0x0102040810204080` is byte `k`'s low
+/// bit; no other product term reaches that byte, nor carries into it).
+fn pack_word(cells: &[bool]) -> u64 {
+    const GATHER: u64 = 0x0102_0408_1020_4080;
+    cells.chunks(8).enumerate().fold(0, |word, (k, eight)| {
+        let mut bytes = [0u8; 8];
+        for (byte, &cell) in bytes.iter_mut().zip(eight) {
+            *byte = u8::from(cell);
+        }
+        let gathered = u64::from_le_bytes(bytes).wrapping_mul(GATHER) >> 56;
+        word | gathered << (8 * k)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -206,5 +214,32 @@ mod tests {
             );
         }
         assert_eq!(GridLayer::from_bools(2, 2, &[true; 3]), None);
+    }
+
+    #[test]
+    fn pack_word_is_the_bitwise_fold() {
+        let naive = |cells: &[bool]| {
+            cells
+                .iter()
+                .enumerate()
+                .fold(0u64, |word, (k, &cell)| word | (u64::from(cell) << k))
+        };
+        // Every byte pattern at every byte position, and every length up to a word.
+        for pattern in 0..=255u64 {
+            for len in [1, 7, 8, 9, 31, 63, 64] {
+                for position in 0..8 {
+                    let cells: Vec<bool> = (0..len)
+                        .map(|k| k / 8 == position && pattern >> (k % 8) & 1 == 1)
+                        .collect();
+                    assert_eq!(
+                        pack_word(&cells),
+                        naive(&cells),
+                        "{pattern:#x} {len} {position}"
+                    );
+                }
+            }
+        }
+        let all: Vec<bool> = vec![true; 64];
+        assert_eq!(pack_word(&all), u64::MAX);
     }
 }

@@ -156,11 +156,14 @@ impl Planes {
         }
     }
 
-    /// Appends the bits `start .. start + len` to `out` as booleans, a word at a time (the
-    /// conversion of a result's rows to a (worlds, height, width) array).
+    /// Appends the bits `start .. start + len` to `out` as booleans (the conversion of a
+    /// result's rows into the buffer of a (worlds, height, width) array): 64 bits a window,
+    /// unpacked eight at a time through a table of the 256 bytes' bits into a buffer on the
+    /// stack, and appended with one capacity check per window.
     pub fn append_bools(&self, start: u32, len: usize, out: &mut Vec<bool>) {
         let mut bit = start as usize;
         let end = bit + len;
+        let mut buffer = [false; 64];
         while bit < end {
             let (word, shift) = (bit / 64, bit % 64);
             // The 64 bits from `bit` on, across two words when `bit` is not word-aligned.
@@ -170,13 +173,11 @@ impl Planes {
                     window |= next << (64 - shift);
                 }
             }
-            let take = (end - bit).min(64);
-            // Eight cells a step through a table of the 256 bytes' bits, then the rest.
-            let whole = take / 8;
-            for k in 0..whole {
-                out.extend_from_slice(&BYTE_BOOLS[(window >> (8 * k)) as u8 as usize]);
+            for (k, eight) in buffer.chunks_exact_mut(8).enumerate() {
+                eight.copy_from_slice(&BYTE_BOOLS[(window >> (8 * k)) as u8 as usize]);
             }
-            out.extend((whole * 8..take).map(|k| window >> k & 1 == 1));
+            let take = (end - bit).min(64);
+            out.extend_from_slice(&buffer[..take]);
             bit += take;
         }
     }

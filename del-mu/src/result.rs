@@ -259,16 +259,28 @@ impl MuResult {
     /// (all 0 when the root is not a fixed point).
     #[must_use]
     pub fn stages_unpadded(&self) -> Vec<u32> {
+        self.stages_with(|s| s)
+    }
+
+    /// The stages through `map`, indexed like [`to_bools`](Self::to_bools) (`map(0)` for a
+    /// cell without a stage, everywhere when the root is not a fixed point), made in one pass
+    /// into a vector of their final type: for a caller whose array wants another encoding
+    /// (the Python bindings' int32 with −1 for no stage) without a second pass or a copy.
+    ///
+    /// # Complexity
+    ///
+    /// O(worlds · width · height).
+    pub fn stages_with<T>(&self, map: impl Fn(u32) -> T) -> Vec<T> {
         let l = &self.layout;
         let cells = l.num_worlds * l.height * l.width;
         if self.stages.is_empty() {
-            return vec![0; cells];
+            return (0..cells).map(|_| map(0)).collect();
         }
         let mut out = Vec::with_capacity(cells);
         for w in 0..l.num_worlds {
             for y in 0..l.height {
                 let start = l.index(w, 0, y) as usize;
-                out.extend_from_slice(&self.stages[start..start + l.width]);
+                out.extend(self.stages[start..start + l.width].iter().map(|&s| map(s)));
             }
         }
         out

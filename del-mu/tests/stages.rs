@@ -182,3 +182,40 @@ fn flat_region_and_stages_agree_with_cell_queries() {
         }
     }
 }
+
+mod conversions {
+    //! `to_bools` and `stages_with` (what the bindings turn into numpy arrays) against the cell
+    //! queries, on grids whose rows straddle words in every way.
+    use del_mu::{parse, Domain, Evaluator, GridLayer};
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        #[test]
+        fn to_bools_and_stages_with_agree_with_the_cell_queries(
+            width in 1usize..140,
+            height in 1usize..5,
+            seed in any::<u64>(),
+        ) {
+            let free = move |x: usize, y: usize| {
+                (x as u64).wrapping_mul(0x9e37_79b9).wrapping_add(y as u64 * 31) ^ seed
+            };
+            let mut d = Domain::new(width, height).unwrap();
+            d.add_layer("dock", GridLayer::from_fn(width, height, |x, y| (x, y) == (0, 0))).unwrap();
+            d.add_layer("free", GridLayer::from_fn(width, height, |x, y| free(x, y) % 5 != 0)).unwrap();
+            for text in ["mu Z. dock | free & <>Z", "free & !dock"] {
+                let r = Evaluator::default().evaluate(&parse(text).unwrap(), &d).unwrap();
+                let region = r.to_bools();
+                let stages = r.stages_with(|s| i64::from(s) - 1);
+                prop_assert_eq!((region.len(), stages.len()), (width * height, width * height));
+                for y in 0..height {
+                    for x in 0..width {
+                        let i = y * width + x;
+                        prop_assert_eq!(region[i], r.contains(0, x, y));
+                        prop_assert_eq!(stages[i], i64::from(r.stage(0, x, y).unwrap_or(0)) - 1);
+                    }
+                }
+            }
+        }
+    }
+}
