@@ -261,6 +261,17 @@ impl OccupancyGrid {
         }
     }
 
+    /// Pickling as `OccupancyGrid.from_numpy(values, resolution, origin)`.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyAny>> {
+        let rebuild = py
+            .import("delkit._lib")?
+            .getattr("grid")?
+            .getattr("OccupancyGrid")?
+            .getattr("from_numpy")?;
+        let args = (self.to_numpy(py)?, self.resolution(), self.origin());
+        Ok((rebuild, args).into_pyobject(py)?.into_any())
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "OccupancyGrid({}, known={})",

@@ -474,6 +474,47 @@ impl Policy {
         })
     }
 
+    /// A policy from its JSON text (`to_json`'s, `delkit plan --json`'s); a document that is
+    /// not a policy raises `delkit.ParseError`. Its `stats` are empty (the search is not part
+    /// of the JSON).
+    #[staticmethod]
+    fn from_json(text: &str) -> Result<Self> {
+        let inner = RustPolicy::from_json(text)
+            .map_err(|e| Error::parse_whole(format!("policy JSON: {e}"), None))?;
+        Ok(Policy::from_rust(inner, Stats::default(), "json"))
+    }
+
+    /// Pickling through the JSON form, with the strategy's name and the search's counters.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyAny>> {
+        let rebuild = py
+            .import("delkit._lib")?
+            .getattr("Policy")?
+            .getattr("_from_pickle")?;
+        let s = &self.stats;
+        let counters = (s.expansions, s.generations, s.states, s.millis);
+        let args = (self.to_json()?, self.strategy, counters);
+        Ok((rebuild, args).into_pyobject(py)?.into_any())
+    }
+
+    /// The inverse of `__reduce__`.
+    #[staticmethod]
+    fn _from_pickle(
+        json: &str,
+        strategy: &str,
+        counters: (usize, usize, usize, u128),
+    ) -> Result<Self> {
+        let mut policy = Policy::from_json(json)?;
+        policy.strategy = Strategy::from_name(strategy).map_or("json", Strategy::name);
+        let (expansions, generations, states, millis) = counters;
+        policy.stats = Stats {
+            expansions,
+            generations,
+            states,
+            millis,
+        };
+        Ok(policy)
+    }
+
     /// SVG for notebooks (None when Graphviz's `dot` is not installed).
     fn _repr_svg_(&self, py: Python<'_>) -> Option<String> {
         let dot = self.inner.to_dot();

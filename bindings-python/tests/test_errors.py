@@ -223,3 +223,29 @@ def test_panic_guard():
         delkit._lib._panic(detach=True)
     # The interpreter is still fine afterwards.
     assert delkit.load(EPDDL / "domain.epddl", PROBLEM).plan().nodes == 9
+
+
+def test_a_caught_panic_prints_nothing():
+    """The guard's panic hook keeps Rust's "thread panicked at" and the backtrace off stderr
+    (even with RUST_BACKTRACE=1); the exception says what and where."""
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import delkit\n"
+        "for detach in (False, True):\n"
+        "    try:\n"
+        "        delkit._lib._panic(detach=detach)\n"
+        "    except delkit.InternalError as e:\n"
+        "        print(e)\n"
+    )
+    env = dict(os.environ, RUST_BACKTRACE="1")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert done.returncode == 0, done.stderr
+    assert done.stderr == ""
+    lines = done.stdout.splitlines()
+    assert len(lines) == 2
+    for line in lines:
+        assert "deliberate panic for the test of the guard" in line and "(at " in line
+        assert "lib.rs:" in line
