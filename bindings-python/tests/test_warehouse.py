@@ -262,6 +262,12 @@ def test_an_unknown_backend():
         wh.run(render=True, progress=False)
 
 
+@pytest.fixture(scope="module")
+def idle_mission(layout):
+    """A mission that is only ever given malformed steps (each refused whole)."""
+    return wh.Mission(layout)
+
+
 def good_observation(world):
     (observation, *_) = world.observe()
     return observation
@@ -297,13 +303,14 @@ def good_observation(world):
         (lambda o: o["scan"].update(range_min=5.0), ValueError, "range_min"),
     ],
 )
-def test_a_malformed_observation(layout, change, error, message):
+def test_a_malformed_observation(layout, idle_mission, change, error, message):
     world = wh.RustWorld(layout, "t2", exact=True)
-    mission = wh.Mission(layout)
     observation = good_observation(world)
     change(observation)
     with pytest.raises(error, match=message):
-        mission.step([observation])
+        idle_mission.step([observation])
+    # A refused step changes nothing: the mission has still not stepped.
+    assert idle_mission.steps == 0
 
 
 def test_malformed_observation_lists(layout):
