@@ -12,10 +12,14 @@ PYTHON ?= python3
 VENV ?= .venv
 PY_WHEELS ?= target/python-wheels
 
-demo:
+# The report's Tables 2 and 3 and Figure 1 (pass-through-demo), then the t2 world in MuJoCo
+# driven by the Rust executor through the bindings, filmed headless (MUJOCO_GL: EGL, else
+# OSMesa): out/t2/ gets summary.json, run.jsonl, the tables, the figures and
+# pass_through_t2.mp4. The venv gets mujoco, imageio-ffmpeg (its own ffmpeg) and Pillow.
+demo: python-build
 	mkdir -p $(OUT)
 	$(CARGO) run --release -p pass-through --bin pass-through-demo -- --out $(OUT)
-	$(CARGO) run --release -p pass-through --bin pass-through -- run --open t2 --out $(OUT)/t2 --quiet
+	$(VENV)/bin/python -m delkit.mujoco.demo --open t2 --out $(OUT)/t2
 
 test: fmt-check clippy doc rust-test mission-test library-user python-test
 

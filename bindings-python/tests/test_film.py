@@ -277,7 +277,10 @@ def test_recorder_writes_a_film_whose_frames_show_the_run(task, backend, tmp_pat
     assert recorder.stats_path == tmp_path / "toy.json"
     assert written["frames"] == 21 and written["total_s"] == pytest.approx(stats.total_s)
     assert stats.render_s > 0 and stats.compose_s > 0
-    assert [round(t, 1) for t, _, _ in recorder.stills] == [0.6, 2.2]
+    assert [(round(t, 1), label) for t, label, _ in recorder.stills] == [
+        (0.6, "survey(east, t3) dispatched"),
+        (2.2, "share-shut(west, carrier, t1): 16707 cells"),
+    ]
     reader = imageio_ffmpeg.read_frames(str(path))
     meta = reader.__next__()
     assert tuple(meta["size"]) == (1280, 720)
@@ -303,3 +306,27 @@ def test_recorder_refuses_bad_rates(task, backend):
         Recorder(_ToyWorld(), _Mission(task.initial_state()), None, speed=-1.0)
     with pytest.raises(ValueError, match="multiples of 16"):
         FilmLayout(width=1000)
+
+
+def test_filming_a_run_does_not_change_it(backend, tmp_path):
+    # Twelve simulated seconds of the t2 world in MuJoCo, filmed and not: the same events at the
+    # same instants, the same summary. The film has a frame every 0.4 s and its statistics file.
+    from delkit import warehouse
+
+    plain = warehouse.run("t2", backend="mujoco", out=tmp_path / "plain", progress=False,
+                          time_limit=12.0)
+    filmed = warehouse.run("t2", backend="mujoco", out=tmp_path / "filmed", render=True,
+                           progress=False, time_limit=12.0)
+    for key in ("reached_goal", "sim_s", "reason", "disagreements"):
+        assert plain[key] == filmed[key], key
+    lines = [
+        [json.loads(line) for line in (tmp_path / name / "run.jsonl").read_text().splitlines()]
+        for name in ("plain", "filmed")
+    ]
+    assert [(e["time"], e["kind"], e["message"]) for e in lines[0]] == [
+        (e["time"], e["kind"], e["message"]) for e in lines[1]
+    ]
+    stats = json.loads((tmp_path / "filmed" / "pass_through_t2.json").read_text())
+    assert (tmp_path / "filmed" / "pass_through_t2.mp4").stat().st_size == stats["bytes"]
+    assert stats["frames"] == pytest.approx(12.0 / 0.4, abs=2)
+    assert not (tmp_path / "plain" / "pass_through_t2.mp4").exists()

@@ -57,7 +57,7 @@ class ChaseCamera:
     change of robot moves the view at once.
     """
 
-    def __init__(self, distance: float = 4.5, elevation: float = -28.0, lag_s: float = 1.0):
+    def __init__(self, distance: float = 3.5, elevation: float = -35.0, lag_s: float = 1.0):
         import mujoco
 
         self.camera = mujoco.MjvCamera()

@@ -104,7 +104,8 @@ class Recorder:
             ``speed / fps`` simulated seconds.
         layout: the frame's size and parts.
         stills: keep a copy of the frame at each dispatched action, exchange and docking
-            (:attr:`stills`), for notebooks and README pictures.
+            (:attr:`stills`: simulated time, the event's message, the frame), for notebooks
+            and README pictures.
         quality: the H.264 quality of imageio-ffmpeg (0-10).
         samples: multisampling of the offscreen buffer (MuJoCo's ``offsamples``); 2 smooths
             the racks' edges at about half the cost of MuJoCo's default 4 in software.
@@ -177,6 +178,7 @@ class Recorder:
         self._tracks: Dict[str, List[Tuple[float, float, float]]] = {n: [] for n in self._robots}
         self._acting: Optional[str] = None
         self._pending_still = False
+        self._still_label = ""
         self._last_frame_time: Optional[float] = None
         self._next_frame = float(world.time)
         self._writer = None
@@ -217,8 +219,10 @@ class Recorder:
         if events:
             self._log.extend(events)
             self._table = None
-            if self._keep_stills and any(e.get("kind") in _STILL_KINDS for e in events):
+            marking = [e for e in events if e.get("kind") in _STILL_KINDS]
+            if self._keep_stills and marking:
                 self._pending_still = True
+                self._still_label = str(marking[-1].get("message", ""))
         if now + 1e-9 < self._next_frame:
             return False
         if self._writer is None and not self._pending_still:
@@ -232,9 +236,7 @@ class Recorder:
         self.stats.frames += 1
         self.stats.film_s = self.stats.frames / self.fps
         if self._pending_still:
-            last = self._log.tail(now, 1)
-            label = last[0][0].get("message", "") if last else ""
-            self.stills.append((now, label, image))
+            self.stills.append((now, self._still_label, image))
         self._pending_still = False
         while self._next_frame <= now + 1e-9:
             self._next_frame += self.frame_interval
