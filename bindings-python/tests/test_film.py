@@ -323,9 +323,14 @@ def test_filming_a_run_does_not_change_it(backend, tmp_path):
         [json.loads(line) for line in (tmp_path / name / "run.jsonl").read_text().splitlines()]
         for name in ("plain", "filmed")
     ]
-    assert [(e["time"], e["kind"], e["message"]) for e in lines[0]] == [
-        (e["time"], e["kind"], e["message"]) for e in lines[1]
-    ]
+
+    def same(event):
+        # The plan's line carries the planner's wall time in milliseconds; the rest is the run.
+        if event["kind"] == "plan":
+            return (event["time"], event["kind"], event["worlds"], event["designated"])
+        return (event["time"], event["kind"], event.get("robot"), event["message"], event.get("data"))
+
+    assert len(lines[0]) > 3 and [same(e) for e in lines[0]] == [same(e) for e in lines[1]]
     stats = json.loads((tmp_path / "filmed" / "pass_through_t2.json").read_text())
     assert (tmp_path / "filmed" / "pass_through_t2.mp4").stat().st_size == stats["bytes"]
     assert stats["frames"] == pytest.approx(12.0 / 0.4, abs=2)
