@@ -270,12 +270,13 @@ def test_recorder_writes_a_film_whose_frames_show_the_run(task, backend, tmp_pat
             recorder.capture(events.get(step, []))
         assert recorder.frame_interval == pytest.approx(0.2)
         stats = recorder.close()
-    # A frame at the first capture (0.1 s), then one every 0.2 s of simulated time to 4 s.
-    assert stats.frames == 21 and stats.film_s == pytest.approx(2.1)
+    # A frame at the first capture (0.1 s), then one every 0.2 s of simulated time to 4 s,
+    # then the closing frame held for two seconds of film (20 frames).
+    assert stats.frames == 21 + 20 and stats.film_s == pytest.approx(4.1)
     assert stats.bytes == path.stat().st_size > 10_000
     written = json.loads(recorder.stats_path.read_text())
     assert recorder.stats_path == tmp_path / "toy.json"
-    assert written["frames"] == 21 and written["total_s"] == pytest.approx(stats.total_s)
+    assert written["frames"] == 41 and written["total_s"] == pytest.approx(stats.total_s)
     assert stats.render_s > 0 and stats.compose_s > 0
     assert [(round(t, 1), label) for t, label, _ in recorder.stills] == [
         (0.6, "survey(east, t3) dispatched"),
@@ -285,7 +286,8 @@ def test_recorder_writes_a_film_whose_frames_show_the_run(task, backend, tmp_pat
     meta = reader.__next__()
     assert tuple(meta["size"]) == (1280, 720)
     frames = [np.frombuffer(f, dtype=np.uint8).reshape(720, 1280, 3) for f in reader]
-    assert len(frames) == 21
+    assert len(frames) == 41
+    assert np.abs(frames[-1].astype(int) - frames[-20].astype(int)).mean() < 0.5  # held
     layout = FilmLayout()
     captions = (slice(layout.top_height, layout.height), slice(0, layout.top_width))
     panel = (slice(layout.chase_height, layout.height), slice(layout.top_width, layout.width))
@@ -333,5 +335,5 @@ def test_filming_a_run_does_not_change_it(backend, tmp_path):
     assert len(lines[0]) > 3 and [same(e) for e in lines[0]] == [same(e) for e in lines[1]]
     stats = json.loads((tmp_path / "filmed" / "pass_through_t2.json").read_text())
     assert (tmp_path / "filmed" / "pass_through_t2.mp4").stat().st_size == stats["bytes"]
-    assert stats["frames"] == pytest.approx(12.0 / 0.4, abs=2)
+    assert stats["frames"] == pytest.approx(12.0 / 0.4 + 20, abs=2)
     assert not (tmp_path / "plain" / "pass_through_t2.mp4").exists()

@@ -107,6 +107,7 @@ class Recorder:
             (:attr:`stills`: simulated time, the event's message, the frame), for notebooks
             and README pictures.
         quality: the H.264 quality of imageio-ffmpeg (0-10).
+        hold_s: seconds of film the closing frame (the end of the run) is held.
         samples: multisampling of the offscreen buffer (MuJoCo's ``offsamples``); 2 smooths
             the racks' edges at about half the cost of MuJoCo's default 4 in software.
 
@@ -130,6 +131,7 @@ class Recorder:
         stills: bool = True,
         quality: float = 6.0,
         samples: int = 2,
+        hold_s: float = 2.0,
     ) -> None:
         if not (isinstance(fps, int) and fps > 0):
             raise ValueError(f"fps: {fps!r} is not a positive int")
@@ -140,6 +142,7 @@ class Recorder:
 
         self.world, self.mission, self.layout = world, mission, layout
         self.fps, self.speed = fps, float(speed)
+        self.hold_s = float(hold_s)
         self.path = None if path is None else Path(path)
         self.stats = FilmStats()
         self.stills: List[Tuple[float, str, np.ndarray]] = []
@@ -229,18 +232,21 @@ class Recorder:
             # No film: only the stills are rendered (a notebook's few frames cost a few frames).
             return False
         image = self.frame()
-        if self._writer is not None:
-            started = time.perf_counter()
-            self._writer.send(np.ascontiguousarray(image).tobytes())
-            self.stats.encode_s += time.perf_counter() - started
-        self.stats.frames += 1
-        self.stats.film_s = self.stats.frames / self.fps
+        self._write(image)
         if self._pending_still:
             self.stills.append((now, self._still_label, image))
         self._pending_still = False
         while self._next_frame <= now + 1e-9:
             self._next_frame += self.frame_interval
         return True
+
+    def _write(self, image: np.ndarray) -> None:
+        if self._writer is not None:
+            started = time.perf_counter()
+            self._writer.send(np.ascontiguousarray(image).tobytes())
+            self.stats.encode_s += time.perf_counter() - started
+        self.stats.frames += 1
+        self.stats.film_s = self.stats.frames / self.fps
 
     def frame(self) -> np.ndarray:
         """The frame of this instant, composed (height × width × 3, uint8); nothing is written."""
@@ -302,6 +308,11 @@ class Recorder:
         """Finish the file, write :attr:`stats` to :attr:`stats_path`, free the renderers;
         returns :attr:`stats`. Safe to call twice."""
         if self._writer is not None:
+            # The run's last lines (docked, finish) come after the last frame that was due: a
+            # closing frame shows them, held for hold_s so that the end can be read.
+            image = self.frame()
+            for _ in range(max(1, round(self.hold_s * self.fps))):
+                self._write(image)
             started = time.perf_counter()
             self._writer.close()
             self.stats.encode_s += time.perf_counter() - started
