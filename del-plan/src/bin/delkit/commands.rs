@@ -10,7 +10,7 @@ use del_plan::ground_json::{self, JsonTask};
 use del_plan::ground_task::GroundTask;
 use del_plan::policy::Policy;
 use del_plan::search::{
-    strict_dead_end, Outcome, Planner, PlannerConfig, Semantics, Stats, Strategy,
+    relaxed_dead_end, strict_dead_end, Outcome, Planner, PlannerConfig, Semantics, Stats, Strategy,
 };
 use del_plan::validate::{
     validate_policy, validate_sequence, Step, VacuousStep, ValidateError, Validation,
@@ -88,15 +88,18 @@ pub fn run(command: Command) -> Result<ExitCode, Failure> {
             progress,
             progress_interval,
             threads,
+            techniques,
         } => {
             // The time limit counts from here: loading, grounding and the initial
             // contraction are part of what it bounds.
             let start = Instant::now();
             let strategy =
                 Strategy::from_name(&strategy).ok_or_else(|| Failure::usage("unknown strategy"))?;
-            let mut config = PlannerConfig::new()
-                .with_semantics(semantics(lenient))
-                .with_clock_start(start);
+            let mut config = techniques.apply(
+                PlannerConfig::new()
+                    .with_semantics(semantics(lenient))
+                    .with_clock_start(start),
+            );
             if let Some(n) = node_limit {
                 config = config.with_node_limit(n);
             }
@@ -180,6 +183,22 @@ pub fn run(command: Command) -> Result<ExitCode, Failure> {
         } => {
             let task: GroundTask = load_and_ground(&files)?.into();
             trace(&task, &actions, &family, &groups, json)
+        }
+        Command::Generate {
+            family:
+                crate::Family::PassThrough {
+                    bays,
+                    scouts,
+                    carriers,
+                    private,
+                    open,
+                    output,
+                },
+        } => {
+            let family =
+                crate::generate::pass_through::Family::new(bays, scouts, carriers, private, open)
+                    .map_err(|e| Failure::usage(e.to_string()))?;
+            crate::generate::pass_through(&family, &output)
         }
     }
 }
@@ -413,6 +432,44 @@ fn unsolvable_reason(task: &GroundTask, strategy: Strategy, config: PlannerConfi
                 "unsolvable: the goal needs {agent}'s knowledge at the designated worlds, \
                  where {agent} considers no world possible, and no action can change that \
                  (--lenient accepts vacuous knowledge)"
+            );
+        }
+    }
+    if config.relaxation() {
+        let refuted = relaxed_dead_end(
+            &task.initial,
+            task.actions.iter().map(|a| &**a),
+            &task.goal,
+            config.semantics(),
+            !strategy.is_sequential(),
+        );
+        if let Some(proof) = refuted {
+            let name = |w| task.initial.world_name(w).into_owned();
+            let others: Vec<String> = proof
+                .companions
+                .iter()
+                .filter(|&&w| w != proof.blocked)
+                .map(|&w| name(w))
+                .collect();
+            let proved = "proved by the relaxation before any search (--no-relaxation \
+                          searches instead)";
+            let world = name(proof.blocked);
+            if strategy.is_sequential() {
+                return format!(
+                    "unsolvable: no action sequence reaches the goal: it cannot hold at the \
+                     descendants of the designated world {world}, which a sequence keeps in one \
+                     state with every other designated world ({proved}); a conditional policy \
+                     may still exist (--strategy aostar)"
+                );
+            }
+            let why = if others.is_empty() {
+                "no action that can apply there makes it hold".to_owned()
+            } else {
+                format!("no event tells it apart from {}", others.join(", "))
+            };
+            return format!(
+                "unsolvable: the goal cannot hold at the descendants of the designated world \
+                 {world} ({why}): {proved}"
             );
         }
     }
