@@ -362,7 +362,9 @@ def build_mjcf(scene: Mapping[str, Any]) -> str:
   <worldbody>
     <light name="sun" directional="true" pos="0 0 30" dir="0.2 0.3 -1" diffuse="0.8 0.8 0.8"/>
     <camera name="top" pos="{_f(hcx, hcy, 1.25 * max(hhx, hhy) * 2)}" xyaxes="1 0 0 0 1 0"/>
-    <geom name="floor" type="plane" pos="{_f(hcx, hcy, 0)}" size="{_f(hhx + 1, hhy + 1, 0.1)}" material="floor" condim="1" contype="{_FLOOR_BITS}" conaffinity="{_FLOOR_BITS}" group="{GROUP_DECOR}"/>
+    <!-- A plane's third size is only its rendering grid's spacing: at 0.1 m a frame draws a
+         320 x 520 grid of quads, four times a film frame's cost in software; 1 m is enough. -->
+    <geom name="floor" type="plane" pos="{_f(hcx, hcy, 0)}" size="{_f(hhx + 1, hhy + 1, 1.0)}" material="floor" condim="1" contype="{_FLOOR_BITS}" conaffinity="{_FLOOR_BITS}" group="{GROUP_DECOR}"/>
     <geom name="dock" type="box" pos="{_f(dcx, dcy, 0.002)}" size="{_f(dhx, dhy, 0.002)}" contype="0" conaffinity="0" group="{GROUP_DECOR}" rgba="0.2 0.8 0.3 0.6"/>
 {chr(10).join(geoms)}
 {chr(10).join(r[0] for r in robots)}
