@@ -173,14 +173,25 @@ impl fmt::Debug for GridLayer {
 /// bit; no other product term reaches that byte, nor carries into it).
 fn pack_word(cells: &[bool]) -> u64 {
     const GATHER: u64 = 0x0102_0408_1020_4080;
-    cells.chunks(8).enumerate().fold(0, |word, (k, eight)| {
+    let gather = |k: usize, bytes: [u8; 8]| {
+        (u64::from_le_bytes(bytes).wrapping_mul(GATHER) >> 56) << (8 * k)
+    };
+    let mut eights = cells.chunks_exact(8);
+    // A whole eight is one array conversion, which the compiler reads as one 8-byte load (a
+    // bool is a byte 0 or 1); only the tail of a row's last word is copied byte by byte.
+    let mut word = eights.by_ref().enumerate().fold(0, |word, (k, eight)| {
+        let eight: [bool; 8] = eight.try_into().unwrap_or([false; 8]);
+        word | gather(k, eight.map(u8::from))
+    });
+    let tail = eights.remainder();
+    if !tail.is_empty() {
         let mut bytes = [0u8; 8];
-        for (byte, &cell) in bytes.iter_mut().zip(eight) {
+        for (byte, &cell) in bytes.iter_mut().zip(tail) {
             *byte = u8::from(cell);
         }
-        let gathered = u64::from_le_bytes(bytes).wrapping_mul(GATHER) >> 56;
-        word | gathered << (8 * k)
-    })
+        word |= gather(cells.len() / 8, bytes);
+    }
+    word
 }
 
 #[cfg(test)]
