@@ -38,9 +38,9 @@ const INFINITE: u32 = u32::MAX;
 
 /// An action applied at an OR node: its outcomes.
 #[derive(Clone, Debug)]
-struct AndNode {
+pub(super) struct AndNode {
     action: usize,
-    outcomes: Vec<(EventId, usize)>,
+    pub(super) outcomes: Vec<(EventId, usize)>,
 }
 
 /// The AND-OR graph over the state space.
@@ -106,13 +106,7 @@ impl<'t> Graph<'t> {
             state,
             |s| values[s] == 0,
             &self.parents,
-            |s| {
-                all_ands[s].as_ref().map(|ands| {
-                    ands.iter()
-                        .map(|and| and.outcomes.iter().map(|&(_, o)| o).collect())
-                        .collect()
-                })
-            },
+            |s| all_ands[s].as_deref(),
         );
         // The root's value is the least depth a policy can have, as far as is known.
         let least_depth = self.value[0];

@@ -8,7 +8,7 @@
 //! least fixed point of that rule, grown as states are expanded; proved states keep an
 //! infinite value, are never revised again, and cut the size phase short.
 
-use rustc_hash::FxHashSet;
+use super::aostar::AndNode;
 
 /// The states proved unsolvable so far.
 #[derive(Debug, Default)]
@@ -33,45 +33,41 @@ impl UnsolvableMemo {
         self.proved.get(state).copied().unwrap_or(false)
     }
 
-    /// Records that `state` was expanded with AND nodes whose outcomes `outcomes` yields
-    /// (one list per AND node), and proves it and then, through `parents` and `outcomes_of`,
-    /// every expanded ancestor the rule now proves.
-    pub(super) fn expanded(
+    /// Records that `state` was expanded with the AND nodes `ands_of(state)`, and proves it
+    /// and then, through `parents`, every expanded ancestor the rule now proves. A state
+    /// the rule does not prove costs one pass over its AND nodes and no allocation.
+    pub(super) fn expanded<'g>(
         &mut self,
         state: usize,
         is_goal: impl Fn(usize) -> bool,
         parents: &[Vec<usize>],
-        outcomes_of: impl Fn(usize) -> Option<Vec<Vec<usize>>>,
+        ands_of: impl Fn(usize) -> Option<&'g [AndNode]>,
     ) {
         if !self.on {
             return;
         }
+        let provable = |memo: &Self, s: usize| {
+            !memo.is_proved(s)
+                && !is_goal(s)
+                && ands_of(s).is_some_and(|ands| {
+                    ands.iter()
+                        .all(|and| and.outcomes.iter().any(|&(_, o)| memo.is_proved(o)))
+                })
+        };
+        if !provable(self, state) {
+            return;
+        }
         let mut queue = vec![state];
-        let mut queued: FxHashSet<usize> = FxHashSet::default();
-        queued.insert(state);
         while let Some(s) = queue.pop() {
-            queued.remove(&s);
-            if self.is_proved(s) || is_goal(s) {
+            if !provable(self, s) {
                 continue;
             }
-            let Some(ands) = outcomes_of(s) else {
-                continue;
-            };
-            if ands
-                .iter()
-                .all(|outcomes| outcomes.iter().any(|&o| self.is_proved(o)))
-            {
-                if self.proved.len() <= s {
-                    self.proved.resize(s + 1, false);
-                }
-                self.proved[s] = true;
-                self.new.push(s);
-                for &parent in &parents[s] {
-                    if queued.insert(parent) {
-                        queue.push(parent);
-                    }
-                }
+            if self.proved.len() <= s {
+                self.proved.resize(s + 1, false);
             }
+            self.proved[s] = true;
+            self.new.push(s);
+            queue.extend(parents[s].iter().copied().filter(|&p| !self.is_proved(p)));
         }
     }
 
