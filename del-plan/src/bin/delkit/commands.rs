@@ -451,14 +451,14 @@ fn unsolvable_reason(task: &GroundTask, strategy: Strategy, config: PlannerConfi
                 .filter(|&&w| w != proof.blocked)
                 .map(|&w| name(w))
                 .collect();
-            let proved = "proved by the relaxation before any search (--no-relaxation \
-                          searches instead)";
+            let proved = "proved by the relaxation before any search; --no-relaxation \
+                          searches instead";
             let world = name(proof.blocked);
             if strategy.is_sequential() {
                 return format!(
                     "unsolvable: no action sequence reaches the goal: it cannot hold at the \
                      descendants of the designated world {world}, which a sequence keeps in one \
-                     state with every other designated world ({proved}); a conditional policy \
+                     state with every other designated world ({proved}). A conditional policy \
                      may still exist (--strategy aostar)"
                 );
             }
