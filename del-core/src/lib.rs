@@ -62,6 +62,7 @@ mod packed;
 pub mod parse;
 pub mod puzzles;
 pub mod reference;
+mod rename;
 #[cfg(feature = "serde")]
 pub mod serial;
 mod sets;

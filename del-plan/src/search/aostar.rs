@@ -26,6 +26,7 @@
 //! were computed once.
 
 use super::space::StateSpace;
+use super::symmetry::Relabelling;
 use super::{Outcome, PlannerConfig, SearchError, SearchProgress, Stats};
 use crate::ground_task::GroundTask;
 use crate::policy::{Branch, Policy, PolicyNode};
@@ -40,6 +41,9 @@ const INFINITE: u32 = u32::MAX;
 struct AndNode {
     action: usize,
     outcomes: Vec<(EventId, usize)>,
+    /// With symmetry reduction, the relabelling that made each outcome's representative
+    /// from the real outcome of the action at this state (`None`: the identity).
+    relabellings: Vec<Option<Relabelling>>,
 }
 
 /// The AND-OR graph over the state space.
@@ -82,6 +86,7 @@ impl<'t> Graph<'t> {
                 ands.push(AndNode {
                     action: applied.action,
                     outcomes: applied.outcomes,
+                    relabellings: applied.outcome_relabellings,
                 });
             }
             Ok(false)
@@ -271,6 +276,10 @@ pub(super) fn search(
     Ok((Outcome::Solved(policy), graph.space.finish()))
 }
 
+/// A policy node's place: a stored state, the depth bound left, and the relabelling that
+/// made the state's representative from the real state the node stands for.
+type Place = (usize, u32, Option<Relabelling>);
+
 /// Phase 2: least tree size under a depth bound, memoised on (state, bound).
 struct Sizer {
     /// (state, bound) → the least size and the AND node achieving it, or `None` if no policy
@@ -331,40 +340,61 @@ impl Sizer {
 
     fn build(&self, graph: &Graph<'_>, root: usize, depth: u32) -> Policy {
         let mut policy = Policy::default();
-        let mut ids: FxHashMap<(usize, u32), usize> = FxHashMap::default();
-        policy.root = self.node(graph, root, depth, &mut policy, &mut ids);
+        let mut ids: FxHashMap<Place, usize> = FxHashMap::default();
+        let relabelling = graph.space.relabelling(root).cloned();
+        policy.root = self.node(graph, (root, depth, relabelling), &mut policy, &mut ids);
         policy
     }
 
+    /// The policy node of `state` under `bound`, where `relabelling` made the stored
+    /// representative from the real state: the chosen action is mapped back through it, and
+    /// each outcome's relabelling composed with it along the branch (see
+    /// [`symmetry`](super::symmetry)). Without symmetry reduction every relabelling is the
+    /// identity.
     fn node(
         &self,
         graph: &Graph<'_>,
-        state: usize,
-        bound: u32,
+        place: Place,
         policy: &mut Policy,
-        ids: &mut FxHashMap<(usize, u32), usize>,
+        ids: &mut FxHashMap<Place, usize>,
     ) -> Option<usize> {
+        let (state, bound, relabelling) = place.clone();
         if graph.space_is_goal(state) {
             return None;
         }
-        if let Some(&id) = ids.get(&(state, bound)) {
+        if let Some(&id) = ids.get(&place) {
             return Some(id);
         }
         let (_, choice) = self.memo.get(&(state, bound)).copied().flatten()?;
         let mut ands = graph.ands[state].clone()?;
         ands.sort_by_key(|and| and.outcomes.len() > 1);
         let and = ands[choice].clone();
-        let action = &graph.space.task().actions[and.action];
+        let symmetry = graph.space.symmetry();
+        let real = match symmetry {
+            Some(symmetry) => {
+                symmetry.real_action(graph.space.task(), relabelling.as_ref(), and.action)
+            }
+            None => and.action,
+        };
+        // An action's image has its events in the same order, so an outcome's event is the
+        // real action's event of the same index.
+        let action = &graph.space.task().actions[real];
         let id = policy.nodes.len();
         policy.nodes.push(PolicyNode {
             action: action.name().to_owned(),
             sensing: and.outcomes.len() > 1,
             branches: Vec::new(),
         });
-        ids.insert((state, bound), id);
+        ids.insert(place, id);
         let mut branches = Vec::with_capacity(and.outcomes.len());
-        for &(event, outcome) in &and.outcomes {
-            let next = self.node(graph, outcome, bound - 1, policy, ids);
+        for (k, &(event, outcome)) in and.outcomes.iter().enumerate() {
+            let next_relabelling = match symmetry {
+                Some(symmetry) => {
+                    symmetry.compose(relabelling.as_ref(), and.relabellings[k].as_ref())
+                }
+                None => None,
+            };
+            let next = self.node(graph, (outcome, bound - 1, next_relabelling), policy, ids);
             branches.push(Branch {
                 event: (and.outcomes.len() > 1).then(|| action.event(event).name().to_owned()),
                 next,

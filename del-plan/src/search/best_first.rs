@@ -38,7 +38,7 @@ pub(super) fn search(
         return Ok((Outcome::Stopped(reason), space.finish()));
     }
     if space.is_goal(0)? {
-        return Ok((Outcome::Solved(sequence(task, &[], 0)), space.finish()));
+        return Ok((Outcome::Solved(sequence(&space, &[], 0)), space.finish()));
     }
     if space.dead_end() {
         return Ok((Outcome::Unsolvable, space.finish()));
@@ -79,7 +79,7 @@ pub(super) fn search(
         })?;
         if let Some(goal) = found {
             return Ok((
-                Outcome::Solved(sequence(task, &parent, goal)),
+                Outcome::Solved(sequence(&space, &parent, goal)),
                 space.finish(),
             ));
         }

@@ -35,7 +35,7 @@ pub(super) fn search(
         return Ok((Outcome::Stopped(reason), space.finish()));
     }
     if space.is_goal(0)? {
-        return Ok((Outcome::Solved(sequence(task, &[], 0)), space.finish()));
+        return Ok((Outcome::Solved(sequence(&space, &[], 0)), space.finish()));
     }
     if space.dead_end() {
         return Ok((Outcome::Unsolvable, space.finish()));
@@ -73,7 +73,7 @@ pub(super) fn search(
             })?;
             if let Some(goal) = found {
                 return Ok((
-                    Outcome::Solved(sequence(task, &parent, goal)),
+                    Outcome::Solved(sequence(&space, &parent, goal)),
                     space.finish(),
                 ));
             }
@@ -278,16 +278,19 @@ pub(super) fn depth(parent: &[(usize, usize)], mut state: usize) -> usize {
     depth
 }
 
-/// The actions along the parent links from state 0 to `end`.
-pub(super) fn sequence(task: &GroundTask, parent: &[(usize, usize)], end: usize) -> Sequence {
-    let mut actions = Vec::new();
+/// The actions along the parent links from state 0 to `end`, mapped back to the task's
+/// real actions where the states are representatives under symmetry.
+pub(super) fn sequence(space: &StateSpace<'_>, parent: &[(usize, usize)], end: usize) -> Sequence {
+    let mut steps = Vec::new();
     let mut at = end;
     while at != 0 {
         let (from, action) = parent[at];
-        actions.push(action);
+        steps.push((from, action));
         at = from;
     }
-    actions.reverse();
+    steps.reverse();
+    let actions = space.real_sequence(&steps);
+    let task = space.task();
     Sequence {
         names: actions
             .iter()

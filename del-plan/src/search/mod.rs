@@ -22,12 +22,14 @@ mod dead_end;
 mod invariants;
 mod progress;
 pub mod space;
+mod symmetry;
 mod table;
 
 pub use crate::world_label::DisplayUnfounded;
 pub use dead_end::{strict_dead_end, DeadEnd};
 pub use progress::{ProgressSnapshot, SearchProgress};
 pub use space::{goal_holds, step, unfounded_goal, Applied, StateSpace, StepResult, Unfounded};
+pub use symmetry::{Relabelling, Symmetry};
 
 use crate::ground_task::GroundTask;
 use crate::policy::Policy;
@@ -243,7 +245,12 @@ pub struct PlannerConfig {
     clock_start: Option<Instant>,
     /// `None` for one.
     threads: Option<usize>,
+    /// `None` for [`DEFAULT_SYMMETRY`].
+    symmetry: Option<bool>,
 }
+
+/// Whether symmetry reduction is on unless [`PlannerConfig::with_symmetry`] says otherwise.
+pub const DEFAULT_SYMMETRY: bool = true;
 
 impl PlannerConfig {
     /// Strict semantics, no limits.
@@ -305,6 +312,25 @@ impl PlannerConfig {
     pub fn with_threads(mut self, threads: usize) -> Self {
         self.threads = Some(threads.max(1));
         self
+    }
+
+    /// Switches symmetry reduction on or off (on by default, [`DEFAULT_SYMMETRY`]): the
+    /// search finds the task's automorphisms (interchangeable agents and objects, from the
+    /// task's structure, each verified exactly), stores one representative per orbit of
+    /// states and applies one action per orbit of actions at a state its symmetries fix.
+    /// The outcome, the plan's length and a policy's depth and size are the same either
+    /// way; the plan may differ by a symmetry, and it is mapped back to the task's real
+    /// actions. Off, every state is its own representative.
+    #[must_use]
+    pub fn with_symmetry(mut self, on: bool) -> Self {
+        self.symmetry = Some(on);
+        self
+    }
+
+    /// Whether symmetry reduction is on.
+    #[must_use]
+    pub fn symmetry(&self) -> bool {
+        self.symmetry.unwrap_or(DEFAULT_SYMMETRY)
     }
 
     /// The semantics.

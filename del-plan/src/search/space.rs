@@ -3,6 +3,7 @@
 
 use super::invariants::Invariants;
 use super::progress::{ProgressSnapshot, SearchProgress};
+use super::symmetry::{Relabelling, Symmetry};
 use super::table::{canonical_form, model_bytes, CanonicalForm, StateTable, StoredRef};
 use super::{PlannerConfig, SearchError, Semantics, Stats, StopReason};
 use crate::ground_task::GroundTask;
@@ -214,6 +215,11 @@ pub struct Applied {
     /// One state per outcome (what an executor that observes the event reaches); empty when
     /// the action was applied without splitting.
     pub outcomes: Vec<(EventId, usize)>,
+    /// With symmetry reduction, the relabelling that made the whole result's stored
+    /// representative from the real successor (`None`: the identity).
+    pub relabelling: Option<Relabelling>,
+    /// The same for each outcome, in the order of `outcomes`.
+    pub outcome_relabellings: Vec<Option<Relabelling>>,
 }
 
 /// One state's successors, computed and not yet interned: packed results as spans of one
@@ -223,6 +229,9 @@ pub(super) struct Expansion {
     words: Vec<u64>,
     /// Each result: a span of `words`, or an index into `general`.
     results: Vec<Result<(usize, usize), usize>>,
+    /// The relabelling each result was mapped to its representative by (symmetry
+    /// reduction), parallel to `results`.
+    relabellings: Vec<Option<Relabelling>>,
     general: Vec<CanonicalState>,
     /// (action, its whole result, the span of its outcomes in `outcomes`).
     applied: Vec<(usize, usize, std::ops::Range<usize>)>,
@@ -241,6 +250,7 @@ impl Expansion {
     fn clear(&mut self) {
         self.words.clear();
         self.results.clear();
+        self.relabellings.clear();
         self.general.clear();
         self.applied.clear();
         self.outcomes.clear();
@@ -283,24 +293,68 @@ impl Expansion {
         }
     }
 
-    fn push_packed(&mut self, packed: PackedRef<'_>) -> usize {
+    fn push_packed(&mut self, packed: PackedRef<'_>, reduce: Option<Reduce<'_>>) -> usize {
+        if let Some(reduce) = reduce {
+            let model = packed
+                .to_model(reduce.vocab)
+                .expect("packed results are over the task's vocabulary");
+            if let Some(relabelling) = reduce.symmetry.representative(&model) {
+                let moved = reduce.symmetry.apply(&model, &relabelling);
+                return self.push_canonical(&moved, reduce.keep, Some(relabelling));
+            }
+        }
         let start = self.words.len();
         self.words.extend_from_slice(packed.words());
         self.results.push(Ok((start, self.words.len())));
+        self.relabellings.push(None);
         self.results.len() - 1
     }
 
-    fn push_model(&mut self, model: &KripkeModel, keep: &DistributedGroups) -> usize {
+    fn push_model(
+        &mut self,
+        model: &KripkeModel,
+        keep: &DistributedGroups,
+        reduce: Option<Reduce<'_>>,
+    ) -> usize {
+        if let Some(reduce) = reduce {
+            if let Some(relabelling) = reduce.symmetry.representative(model) {
+                let moved = reduce.symmetry.apply(model, &relabelling);
+                return self.push_canonical(&moved, keep, Some(relabelling));
+            }
+        }
+        self.push_canonical(model, keep, None)
+    }
+
+    /// Pushes `model`'s canonical form, made by `relabelling`.
+    fn push_canonical(
+        &mut self,
+        model: &KripkeModel,
+        keep: &DistributedGroups,
+        relabelling: Option<Relabelling>,
+    ) -> usize {
         match canonical_form(model, keep) {
-            CanonicalForm::Packed(packed) => self.push_packed(packed.as_packed_ref()),
+            CanonicalForm::Packed(packed) => {
+                let start = self.words.len();
+                self.words.extend_from_slice(packed.as_packed_ref().words());
+                self.results.push(Ok((start, self.words.len())));
+            }
             CanonicalForm::General(canonical) => {
                 self.general_bytes += model_bytes(canonical.model());
                 self.general.push(canonical);
                 self.results.push(Err(self.general.len() - 1));
-                self.results.len() - 1
             }
         }
+        self.relabellings.push(relabelling);
+        self.results.len() - 1
     }
+}
+
+/// What symmetry reduction needs to map a result to its representative.
+#[derive(Copy, Clone)]
+struct Reduce<'a> {
+    symmetry: &'a Symmetry,
+    vocab: &'a Arc<del_core::Vocabulary>,
+    keep: &'a DistributedGroups,
 }
 
 /// Which limits [`StateSpace::compute`] checks as it builds successors.
@@ -382,6 +436,11 @@ pub struct StateSpace<'t> {
     cache: PackedCache,
     /// The expansion being interned, kept for its buffers.
     expansion: Expansion,
+    /// The task's symmetries, when symmetry reduction is on and the task has some.
+    symmetry: Option<Symmetry>,
+    /// The relabelling that made each state's stored representative when it was first met,
+    /// from the real successor of the state it was first met from (`None`: the identity).
+    relabelled: Vec<Option<Relabelling>>,
     /// The statistics so far.
     pub stats: Stats,
 }
@@ -396,6 +455,11 @@ impl<'t> StateSpace<'t> {
             keep.add_action(action);
         }
         let started = Instant::now();
+        let symmetry = if config.symmetry() {
+            Symmetry::of(task, &keep)
+        } else {
+            None
+        };
         let mut space = Self {
             task,
             config,
@@ -410,6 +474,8 @@ impl<'t> StateSpace<'t> {
             table: StateTable::new(keep),
             cache: PackedCache::new(),
             expansion: Expansion::default(),
+            symmetry,
+            relabelled: Vec::new(),
             stats: Stats::default(),
         };
         space.intern(&task.initial);
@@ -475,11 +541,61 @@ impl<'t> StateSpace<'t> {
         self.table.len() == 0
     }
 
-    /// The id of `model`'s canonical state, adding it if new; returns `(id, is_new)`.
+    /// The id of `model`'s canonical state, adding it if new; returns `(id, is_new)`. With
+    /// symmetry reduction, the state stored is the representative of `model`'s orbit, and
+    /// [`relabelling`](Self::relabelling) of a new state says how it was made.
     pub fn intern(&mut self, model: &KripkeModel) -> (usize, bool) {
-        let interned = self.table.intern_model(model);
+        let relabelling = self
+            .symmetry
+            .as_ref()
+            .and_then(|symmetry| symmetry.representative(model));
+        let interned = match (&self.symmetry, &relabelling) {
+            (Some(symmetry), Some(r)) => self.table.intern_model(&symmetry.apply(model, r)),
+            _ => self.table.intern_model(model),
+        };
+        if interned.1 {
+            self.relabelled.push(relabelling);
+        }
         self.stats.states = self.len();
         interned
+    }
+
+    /// The task's symmetries that the search reduces by, if symmetry reduction is on and
+    /// the task has any.
+    #[must_use]
+    pub fn symmetry(&self) -> Option<&Symmetry> {
+        self.symmetry.as_ref()
+    }
+
+    /// The relabelling that made state `id`'s stored representative from the real state it
+    /// stands for when it was first met (`None`: the identity, and always without symmetry
+    /// reduction).
+    #[must_use]
+    pub fn relabelling(&self, id: usize) -> Option<&Relabelling> {
+        self.relabelled[id].as_ref()
+    }
+
+    /// The real actions of a sequence of `(state, action)` steps over representatives, each
+    /// state reached from the one before by its action (as a sequential search's parent
+    /// links give them), from state 0: each action mapped back through the relabellings
+    /// that made the representatives.
+    #[must_use]
+    pub fn real_sequence(&self, steps: &[(usize, usize)]) -> Vec<usize> {
+        let Some(symmetry) = &self.symmetry else {
+            return steps.iter().map(|&(_, a)| a).collect();
+        };
+        // sigma maps the real state to the representative along the path.
+        let mut sigma = self.relabelled[0].clone();
+        let mut real = Vec::with_capacity(steps.len());
+        for window in steps.iter().enumerate() {
+            let (k, &(_, action)) = window;
+            real.push(symmetry.real_action(self.task, sigma.as_ref(), action));
+            let next = steps.get(k + 1).map(|&(s, _)| s);
+            if let Some(next) = next {
+                sigma = symmetry.compose(sigma.as_ref(), self.relabelled[next].as_ref());
+            }
+        }
+        real
     }
 
     /// Whether `formula` holds at every designated world of state `id`, in plain DEL.
@@ -610,7 +726,14 @@ impl<'t> StateSpace<'t> {
         // Where every relation is reflexive, knowledge is factive and never vacuous, so the
         // strict reading of a precondition is its plain reading.
         let check_strictly = self.config.semantics() == Semantics::Strict && !at.all_reflexive();
+        let symmetric = match &self.symmetry {
+            Some(symmetry) => symmetry.symmetric_actions(at.model(), self.actions.len()),
+            None => Vec::new(),
+        };
         for action in actions {
+            if symmetric.get(action) == Some(&true) {
+                continue;
+            }
             self.compute_one(&at, check_strictly, action, split, cache, out)?;
             if let Some(reason) = self.over_budget(budget, out) {
                 out.stopped = Some(reason);
@@ -680,6 +803,11 @@ impl<'t> StateSpace<'t> {
             return Ok(());
         }
         let config = self.task.update;
+        let reduce = self.symmetry.as_ref().map(|symmetry| Reduce {
+            symmetry,
+            vocab: &self.task.vocab,
+            keep: self.table.keeps(),
+        });
         let done = match at {
             At::Packed(prepared) => prepared.packed_update(compiled, config, split, cache)?,
             At::Model(prepared) => prepared.packed_update(compiled, config, split, cache)?,
@@ -687,11 +815,11 @@ impl<'t> StateSpace<'t> {
         match done {
             PackedUpdate::NotApplicable => {}
             PackedUpdate::Packed => {
-                let whole = out.push_packed(cache.whole());
+                let whole = out.push_packed(cache.whole(), reduce);
                 let first = out.outcomes.len();
                 if split {
                     for (event, packed) in cache.outcomes() {
-                        let result = out.push_packed(packed);
+                        let result = out.push_packed(packed, reduce);
                         out.outcomes.push((event, result));
                     }
                 }
@@ -705,7 +833,7 @@ impl<'t> StateSpace<'t> {
                 else {
                     return Ok(());
                 };
-                let whole = out.push_model(&update.model, self.table.keeps());
+                let whole = out.push_model(&update.model, self.table.keeps(), reduce);
                 let first = out.outcomes.len();
                 if split {
                     let split_up = update.outcomes();
@@ -713,7 +841,7 @@ impl<'t> StateSpace<'t> {
                         out.outcomes.push((only.event, whole));
                     } else {
                         for outcome in &split_up {
-                            let result = out.push_model(&outcome.model, self.table.keeps());
+                            let result = out.push_model(&outcome.model, self.table.keeps(), reduce);
                             out.outcomes.push((outcome.event, result));
                         }
                     }
@@ -736,10 +864,15 @@ impl<'t> StateSpace<'t> {
         mut visit: impl FnMut(&mut Self, Applied) -> Result<bool, SearchError>,
     ) -> Result<bool, SearchError> {
         for (action, whole, outcomes) in &expansion.applied {
-            let whole_id = intern_result(&mut self.table, expansion, *whole);
+            let whole_id = self.intern_result(expansion, *whole);
+            let outcome_relabellings: Vec<Option<Relabelling>> = expansion.outcomes
+                [outcomes.clone()]
+            .iter()
+            .map(|&(_, result)| expansion.relabellings[result].clone())
+            .collect();
             let outcomes: Vec<(EventId, usize)> = expansion.outcomes[outcomes.clone()]
                 .iter()
-                .map(|&(event, result)| (event, intern_result(&mut self.table, expansion, result)))
+                .map(|&(event, result)| (event, self.intern_result(expansion, result)))
                 .collect();
             self.stats.states = self.len();
             self.stats.generations += if outcomes.is_empty() {
@@ -755,6 +888,8 @@ impl<'t> StateSpace<'t> {
                 action: *action,
                 whole: whole_id,
                 outcomes,
+                relabelling: expansion.relabellings[*whole].clone(),
+                outcome_relabellings,
             };
             if visit(self, applied)? {
                 return Ok(true);
@@ -765,6 +900,17 @@ impl<'t> StateSpace<'t> {
             return Ok(true);
         }
         Ok(false)
+    }
+
+    /// The id of result `k` of `expansion`, adding it (and the relabelling that made it) if
+    /// new.
+    fn intern_result(&mut self, expansion: &Expansion, k: usize) -> usize {
+        let before = self.table.len();
+        let id = intern_result(&mut self.table, expansion, k);
+        if self.table.len() > before {
+            self.relabelled.push(expansion.relabellings[k].clone());
+        }
+        id
     }
 
     /// Whether the task is proved unsolvable before any search: in strict semantics, the goal

@@ -387,8 +387,11 @@ fn audit_problem(
     let plank_task: Option<GroundTask> = loaded.plank_scoping.map(Into::into);
     let task: GroundTask = loaded.grounding.into();
     let search = |semantics: Semantics| {
+        // The audit counts the states of the plain state space (what other planners'
+        // counts compare with), so it searches without symmetry reduction.
         let config = PlannerConfig::new()
             .with_semantics(semantics)
+            .with_symmetry(false)
             .with_node_limit(limits.node_limit)
             .with_time_limit(limits.time_limit);
         Planner::new(&task, config).bfs()

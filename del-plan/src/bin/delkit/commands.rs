@@ -88,6 +88,7 @@ pub fn run(command: Command) -> Result<ExitCode, Failure> {
             progress,
             progress_interval,
             threads,
+            no_symmetry,
         } => {
             // The time limit counts from here: loading, grounding and the initial
             // contraction are part of what it bounds.
@@ -96,6 +97,7 @@ pub fn run(command: Command) -> Result<ExitCode, Failure> {
                 Strategy::from_name(&strategy).ok_or_else(|| Failure::usage("unknown strategy"))?;
             let mut config = PlannerConfig::new()
                 .with_semantics(semantics(lenient))
+                .with_symmetry(!no_symmetry)
                 .with_clock_start(start);
             if let Some(n) = node_limit {
                 config = config.with_node_limit(n);

@@ -4,7 +4,7 @@
 //! delkit parse    -d DOMAIN -p PROBLEM [-l LIB...]
 //! delkit ground   -d DOMAIN -p PROBLEM [-l LIB...] [--json]
 //! delkit export   -d DOMAIN -p PROBLEM [-l LIB...] [-o DIR]
-//! delkit plan     (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) [--strategy aostar|bfs|astar|greedy] [--lenient] [--plank-observability] [--json] [--dot FILE] [--node-limit N] [--time-limit S] [--memory-limit BYTES] [--threads N] [--quiet | --progress]
+//! delkit plan     (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) [--strategy aostar|bfs|astar|greedy] [--lenient] [--plank-observability] [--json] [--dot FILE] [--node-limit N] [--time-limit S] [--memory-limit BYTES] [--threads N] [--no-symmetry] [--quiet | --progress]
 //! delkit validate (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) (-a ACTION[:EVENT]... | --policy FILE) [--lenient] [--plank-observability] [--json]
 //! delkit audit    [-l LIB...] [--json] [--node-limit N] [--time-limit S] DIR...
 //! delkit trace    -d DOMAIN -p PROBLEM [-l LIB...] -a ACTION[:EVENT]... --family PRED [--group a,b]... [--json]
@@ -214,6 +214,10 @@ enum Command {
         )]
         #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
         threads: Option<u32>,
+        /// No symmetry reduction: every state is its own representative (the outcome and
+        /// the plan's length, depth and size are the same; for measuring what it saves).
+        #[arg(long)]
+        no_symmetry: bool,
     },
     /// Validate a sequence of actions or a policy.
     Validate {
