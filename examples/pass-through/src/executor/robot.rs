@@ -4,10 +4,13 @@
 use del_grid::scan::LaserScan;
 use del_grid::{Cell, OccupancyGrid, Pose2};
 
+use std::time::{Duration, Instant};
+
+use super::timing::timed;
 use crate::knowledge::KnowledgeNode;
 use crate::layout::Layout;
 use crate::nav::{known_map, DriveStep, GlobalPlanner, NavMap, NavMapConfig, Navigator};
-use crate::slam::{surface_points, Slam, SlamConfig};
+use crate::slam::{Slam, SlamConfig};
 use crate::world::{Observation, RobotId};
 
 /// A robot standing still maps nothing new after its first scans there: like slam_toolbox's
@@ -33,24 +36,24 @@ pub(crate) struct RobotAgent {
     /// Distance driven by the estimate, metres.
     pub(crate) driven: f64,
     last_pose: Pose2,
+    /// Wall time in this robot's SLAM, its fusion of its own map, and its navigation.
+    pub(crate) time: RobotTime,
+}
+
+/// Wall time one robot's parts took.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct RobotTime {
+    pub(crate) slam: Duration,
+    pub(crate) fusion: Duration,
+    pub(crate) navigation: Duration,
 }
 
 impl RobotAgent {
     pub(crate) fn new(layout: &Layout, id: RobotId, slam: SlamConfig) -> RobotAgent {
         let spec = layout.robot(id);
         // The matcher's prior is the floor plan every robot holds (common knowledge): its
-        // rasterised cells, and the exact faces of the hall and the racks (never the loads,
-        // which are in no robot's plan).
-        let hall = layout.hall();
-        let solids = std::iter::once((hall.min_x, hall.min_y, hall.max_x, hall.max_y)).chain(
-            layout
-                .racks()
-                .iter()
-                .map(|r| (r.rect.min_x, r.rect.min_y, r.rect.max_x, r.rect.max_y)),
-        );
-        let slam = Slam::new(*layout.geometry(), spec.start, slam)
-            .and_then(|s| s.with_prior(layout.floor_plan()))
-            .map(|s| s.with_prior_points(surface_points(solids, 0.05)))
+        // rasterised cells and the exact faces of the hall and the racks.
+        let slam = Slam::for_robot(layout, id, slam)
             .unwrap_or_else(|e| unreachable!("the default SLAM on the plan's own grid: {e}"));
         RobotAgent {
             id,
@@ -64,6 +67,7 @@ impl RobotAgent {
             last_integrated: None,
             driven: 0.0,
             last_pose: spec.start,
+            time: RobotTime::default(),
         }
     }
 
@@ -75,13 +79,16 @@ impl RobotAgent {
             (p.x - observation.odometry.x).hypot(p.y - observation.odometry.y) < MIN_TRAVEL
                 && crate::slam::wrap_angle(p.yaw - observation.odometry.yaw).abs() < MIN_TURN
         });
-        let update = if observation.scan.is_some() && !active && still {
-            let mut odometry_only = observation.clone();
-            odometry_only.scan = None;
-            self.slam.update(&odometry_only)
-        } else {
-            self.slam.update(observation)
-        };
+        let slam = &mut self.slam;
+        let update = timed(&mut self.time.slam, || {
+            if observation.scan.is_some() && !active && still {
+                let mut odometry_only = observation.clone();
+                odometry_only.scan = None;
+                slam.update(&odometry_only)
+            } else {
+                slam.update(observation)
+            }
+        });
         let pose = self.slam.pose();
         self.driven += (pose.x - self.last_pose.x).hypot(pose.y - self.last_pose.y);
         self.last_pose = pose;
@@ -101,7 +108,8 @@ impl RobotAgent {
     /// Brings the knowledge node's own layer up to date with the SLAM map.
     pub(crate) fn sync(&mut self) {
         if !self.synced {
-            self.node.update_own(&self.slam.occupancy());
+            let (node, slam) = (&mut self.node, &self.slam);
+            timed(&mut self.time.fusion, || node.update_own(&slam.occupancy()));
             self.synced = true;
         }
     }
@@ -136,10 +144,16 @@ impl RobotAgent {
         base: &OccupancyGrid,
         config: &NavMapConfig,
     ) -> DriveStep {
+        let started = Instant::now();
+        let fusion_before = self.time.fusion;
         let pose = self.pose();
         let scan = self.scan.clone();
         let bumper = self.bumper;
         let mut map = || self.navmap(base, config);
-        navigator.step(now, pose, scan.as_ref(), bumper, &mut map)
+        let step = navigator.step(now, pose, scan.as_ref(), bumper, &mut map);
+        // The fusion a navigation map triggers is counted as fusion, not twice.
+        let fused = self.time.fusion - fusion_before;
+        self.time.navigation += started.elapsed().saturating_sub(fused);
+        step
     }
 }
