@@ -101,3 +101,33 @@ fn check_permutation(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::{AgentId, AtomId, Formula, ModelBuilder, Vocabulary};
+    use std::sync::Arc;
+
+    #[test]
+    fn renaming_swaps_agents_and_atoms_and_refuses_a_non_permutation() {
+        let vocab = Arc::new(Vocabulary::with_names(["a", "b"], ["p", "q"]).unwrap());
+        let (a, b) = (AgentId::new(0), AgentId::new(1));
+        let (p, q) = (AtomId::new(0), AtomId::new(1));
+        let mut builder = ModelBuilder::new(vocab);
+        let w = builder.add_world([p]);
+        let v = builder.add_world([q]);
+        builder.add_edges(a, [(w, w), (v, v)]);
+        builder.add_edges(b, [(w, w), (w, v), (v, w), (v, v)]);
+        builder.designate(w);
+        let model = builder.build().unwrap();
+        // a knows p, b does not; renamed, b knows q and a does not.
+        let swapped = model.renamed(&[q, p], &[b, a]).unwrap();
+        assert!(swapped
+            .satisfies(&Formula::knows(b, Formula::atom(q)))
+            .unwrap());
+        assert!(!swapped
+            .satisfies(&Formula::knows(a, Formula::atom(q)))
+            .unwrap());
+        assert!(model.renamed(&[p, p], &[a, b]).is_err());
+        assert!(model.renamed(&[q, p], &[a]).is_err());
+    }
+}

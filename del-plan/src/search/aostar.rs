@@ -221,6 +221,9 @@ pub(super) fn search(
     config: PlannerConfig,
     progress: Option<Arc<SearchProgress>>,
 ) -> Result<(Outcome<Policy>, Stats), SearchError> {
+    // Symmetry reduction is off unless asked for: the last tie-break of the cost model is
+    // the real task's action order (see `PlannerConfig::with_symmetry`).
+    let config = config.with_symmetry(config.symmetry().unwrap_or(false));
     let mut graph = Graph {
         space: StateSpace::new(task, config).with_progress(progress),
         ands: Vec::new(),

@@ -245,12 +245,9 @@ pub struct PlannerConfig {
     clock_start: Option<Instant>,
     /// `None` for one.
     threads: Option<usize>,
-    /// `None` for [`DEFAULT_SYMMETRY`].
+    /// `None` for the strategy's default (see [`PlannerConfig::with_symmetry`]).
     symmetry: Option<bool>,
 }
-
-/// Whether symmetry reduction is on unless [`PlannerConfig::with_symmetry`] says otherwise.
-pub const DEFAULT_SYMMETRY: bool = true;
 
 impl PlannerConfig {
     /// Strict semantics, no limits.
@@ -314,23 +311,29 @@ impl PlannerConfig {
         self
     }
 
-    /// Switches symmetry reduction on or off (on by default, [`DEFAULT_SYMMETRY`]): the
-    /// search finds the task's automorphisms (interchangeable agents and objects, from the
-    /// task's structure, each verified exactly), stores one representative per orbit of
-    /// states and applies one action per orbit of actions at a state its symmetries fix.
-    /// The outcome, the plan's length and a policy's depth and size are the same either
-    /// way; the plan may differ by a symmetry, and it is mapped back to the task's real
-    /// actions. Off, every state is its own representative.
+    /// Switches symmetry reduction on or off. The search finds the task's automorphisms
+    /// (interchangeable agents and objects, from the task's structure, each verified
+    /// exactly), stores one representative per orbit of states and applies one action per
+    /// orbit of actions at a state its symmetries fix. The outcome, the plan's length and a
+    /// policy's depth and size are the same either way; the plan may differ by a symmetry,
+    /// and it is mapped back to the task's real actions. Off, every state is its own
+    /// representative.
+    ///
+    /// Unless set, it is on for the sequential strategies and off for AO*: AO*'s last
+    /// tie-break (the action first in the task's order) is over real actions, which a
+    /// search over representatives does not see, so with it on AO* may return another
+    /// policy of the same depth and size (the image of the one it returns without).
     #[must_use]
     pub fn with_symmetry(mut self, on: bool) -> Self {
         self.symmetry = Some(on);
         self
     }
 
-    /// Whether symmetry reduction is on.
+    /// Whether symmetry reduction was switched on or off, or `None` for the strategy's
+    /// default (see [`with_symmetry`](Self::with_symmetry)).
     #[must_use]
-    pub fn symmetry(&self) -> bool {
-        self.symmetry.unwrap_or(DEFAULT_SYMMETRY)
+    pub fn symmetry(&self) -> Option<bool> {
+        self.symmetry
     }
 
     /// The semantics.

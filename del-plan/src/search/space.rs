@@ -455,7 +455,8 @@ impl<'t> StateSpace<'t> {
             keep.add_action(action);
         }
         let started = Instant::now();
-        let symmetry = if config.symmetry() {
+        // Unless told otherwise, a state space reduces by symmetry (AO* says otherwise).
+        let symmetry = if config.symmetry().unwrap_or(true) {
             Symmetry::of(task, &keep)
         } else {
             None

@@ -89,6 +89,7 @@ pub fn run(command: Command) -> Result<ExitCode, Failure> {
             progress_interval,
             threads,
             no_symmetry,
+            symmetry,
         } => {
             // The time limit counts from here: loading, grounding and the initial
             // contraction are part of what it bounds.
@@ -97,7 +98,6 @@ pub fn run(command: Command) -> Result<ExitCode, Failure> {
                 Strategy::from_name(&strategy).ok_or_else(|| Failure::usage("unknown strategy"))?;
             let mut config = PlannerConfig::new()
                 .with_semantics(semantics(lenient))
-                .with_symmetry(!no_symmetry)
                 .with_clock_start(start);
             if let Some(n) = node_limit {
                 config = config.with_node_limit(n);
@@ -112,6 +112,9 @@ pub fn run(command: Command) -> Result<ExitCode, Failure> {
             }
             if let Some(threads) = threads {
                 config = config.with_threads(threads as usize);
+            }
+            if symmetry || no_symmetry {
+                config = config.with_symmetry(symmetry);
             }
             let deadline = config
                 .time_limit()

@@ -4,7 +4,7 @@
 //! delkit parse    -d DOMAIN -p PROBLEM [-l LIB...]
 //! delkit ground   -d DOMAIN -p PROBLEM [-l LIB...] [--json]
 //! delkit export   -d DOMAIN -p PROBLEM [-l LIB...] [-o DIR]
-//! delkit plan     (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) [--strategy aostar|bfs|astar|greedy] [--lenient] [--plank-observability] [--json] [--dot FILE] [--node-limit N] [--time-limit S] [--memory-limit BYTES] [--threads N] [--no-symmetry] [--quiet | --progress]
+//! delkit plan     (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) [--strategy aostar|bfs|astar|greedy] [--lenient] [--plank-observability] [--json] [--dot FILE] [--node-limit N] [--time-limit S] [--memory-limit BYTES] [--threads N] [--symmetry | --no-symmetry] [--quiet | --progress]
 //! delkit validate (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) (-a ACTION[:EVENT]... | --policy FILE) [--lenient] [--plank-observability] [--json]
 //! delkit audit    [-l LIB...] [--json] [--node-limit N] [--time-limit S] DIR...
 //! delkit trace    -d DOMAIN -p PROBLEM [-l LIB...] -a ACTION[:EVENT]... --family PRED [--group a,b]... [--json]
@@ -215,9 +215,14 @@ enum Command {
         #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
         threads: Option<u32>,
         /// No symmetry reduction: every state is its own representative (the outcome and
-        /// the plan's length, depth and size are the same; for measuring what it saves).
-        #[arg(long)]
+        /// the plan's length, depth and size are the same; for measuring what it saves). By
+        /// default it is on for bfs, astar and greedy and off for aostar.
+        #[arg(long, conflicts_with = "symmetry")]
         no_symmetry: bool,
+        /// Symmetry reduction for aostar too (a policy of the same depth and size, which may
+        /// be the image of the default one under a symmetry of the task).
+        #[arg(long)]
+        symmetry: bool,
     },
     /// Validate a sequence of actions or a policy.
     Validate {

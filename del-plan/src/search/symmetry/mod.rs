@@ -194,11 +194,15 @@ impl Symmetry {
                     .points
                     .renaming(&image)
                     .expect("a swap within a block is verified");
-                let moved = model
-                    .renamed(&renaming.atoms, &renaming.agents)
-                    .expect("a swap renames within the vocabulary");
-                let here = canonical.get_or_insert_with(|| model.canonical_preserving(&self.keep));
-                if moved.canonical_preserving(&self.keep) != *here {
+                let fixed = fixed_by(model, &renaming).unwrap_or_else(|| {
+                    let moved = model
+                        .renamed(&renaming.atoms, &renaming.agents)
+                        .expect("a swap renames within the vocabulary");
+                    let here =
+                        canonical.get_or_insert_with(|| model.canonical_preserving(&self.keep));
+                    moved.canonical_preserving(&self.keep) == *here
+                });
+                if !fixed {
                     continue;
                 }
                 let actions = &self.swaps[b][pair_index(block.len(), i, j)];
@@ -341,6 +345,84 @@ fn successor_sums(model: &KripkeModel, a: del_core::AgentId, colour: &[u64], out
             .iter()
             .fold(0u64, |s, v| s.wrapping_add(spread(colour[v.index()])));
     }
+}
+
+/// Whether `renaming` maps `model` (a contracted state) to an isomorphic model, decided
+/// directly when no two worlds have the same valuation (then an isomorphism can only map each
+/// world to the world whose valuation is its renamed valuation): `None` when two worlds share
+/// a valuation. Two contracted models are bisimilar exactly when they are isomorphic, so this
+/// is the same test as comparing canonical forms.
+///
+/// # Complexity
+///
+/// O(|W| · |P| / 64 + Σ_a |R_a|), with relations stored by classes compared class by class.
+fn fixed_by(model: &KripkeModel, renaming: &Renaming) -> Option<bool> {
+    let valuations = model.valuations();
+    let stride = valuations.stride();
+    let mut world_of: rustc_hash::FxHashMap<&[u64], usize> = rustc_hash::FxHashMap::default();
+    world_of.reserve(model.num_worlds());
+    for w in model.worlds() {
+        if world_of.insert(valuations.world(w), w.index()).is_some() {
+            return None;
+        }
+    }
+    let mut image = vec![0usize; model.num_worlds()];
+    let mut bits = vec![0u64; stride];
+    for w in model.worlds() {
+        bits.fill(0);
+        for p in model.true_atoms(w) {
+            let q = renaming.atoms[p.index()].index();
+            bits[q / 64] |= 1 << (q % 64);
+        }
+        let Some(&v) = world_of.get(&bits[..]) else {
+            return Some(false);
+        };
+        if model.is_designated(w) != model.is_designated(del_core::WorldId::new(v)) {
+            return Some(false);
+        }
+        image[w.index()] = v;
+    }
+    for a in model.vocab().agents() {
+        let from = model.relation(a);
+        let to = model.relation(renaming.agents[a.index()]);
+        let same = match (from.classes(), to.classes()) {
+            (Some(mine), Some(theirs)) => same_classes(mine, theirs, &image),
+            _ => model.worlds().all(|w| {
+                let successors = from.successors(w);
+                let target = del_core::WorldId::new(image[w.index()]);
+                to.successors(target).len() == successors.len()
+                    && successors
+                        .iter()
+                        .all(|v| to.has_edge(target, del_core::WorldId::new(image[v.index()])))
+            }),
+        };
+        if !same {
+            return Some(false);
+        }
+    }
+    Some(true)
+}
+
+/// Whether the bijection `image` maps the partition `mine` onto `theirs` (classes of each
+/// world, numbered densely).
+fn same_classes(mine: &[u32], theirs: &[u32], image: &[usize]) -> bool {
+    let classes = mine.len() + 1;
+    let mut forward = vec![u32::MAX; classes];
+    let mut backward = vec![u32::MAX; classes];
+    for (w, &c) in mine.iter().enumerate() {
+        let d = theirs[image[w]];
+        let (c, d) = (c as usize, d as usize);
+        if c >= classes || d >= classes {
+            return false;
+        }
+        if forward[c] == u32::MAX && backward[d] == u32::MAX {
+            forward[c] = d as u32;
+            backward[d] = c as u32;
+        } else if forward[c] != d as u32 || backward[d] != c as u32 {
+            return false;
+        }
+    }
+    true
 }
 
 /// A unit's signature: its points' signatures in order.
