@@ -39,9 +39,9 @@ const INFINITE: u32 = u32::MAX;
 
 /// An action applied at an OR node: its outcomes.
 #[derive(Clone, Debug)]
-struct AndNode {
+pub(super) struct AndNode {
     action: usize,
-    outcomes: Vec<(EventId, usize)>,
+    pub(super) outcomes: Vec<(EventId, usize)>,
     /// With symmetry reduction, the relabelling that made each outcome's representative
     /// from the real outcome of the action at this state (`None`: the identity).
     relabellings: Vec<Option<Relabelling>>,
@@ -111,13 +111,7 @@ impl<'t> Graph<'t> {
             state,
             |s| values[s] == 0,
             &self.parents,
-            |s| {
-                all_ands[s].as_ref().map(|ands| {
-                    ands.iter()
-                        .map(|and| and.outcomes.iter().map(|&(_, o)| o).collect())
-                        .collect()
-                })
-            },
+            |s| all_ands[s].as_deref(),
         );
         // The root's value is the least depth a policy can have, as far as is known.
         let least_depth = self.value[0];
