@@ -95,7 +95,8 @@ def draw_panel(
     y = top + pad
     draw.text((left + pad, y), "What each robot knows", font=font(20), fill=(240, 240, 240))
     y += 28
-    model = f"model: {table.worlds} worlds, {table.designated} designated"
+    worlds = "1 world" if table.worlds == 1 else f"{table.worlds} worlds"
+    model = f"model: {worlds}, {table.designated} designated"
     draw.text((left + pad, y), model, font=font(15), fill=(180, 180, 190))
     y += 26
     label_w = 150
