@@ -23,6 +23,7 @@ mod invariants;
 mod progress;
 mod relaxation;
 pub mod space;
+mod symmetry;
 mod table;
 mod unsolvable;
 
@@ -31,6 +32,7 @@ pub use dead_end::{strict_dead_end, DeadEnd};
 pub use progress::{ProgressSnapshot, SearchProgress};
 pub use relaxation::{relaxed_dead_end, RelaxedDeadEnd};
 pub use space::{goal_holds, step, unfounded_goal, Applied, StateSpace, StepResult, Unfounded};
+pub use symmetry::{Relabelling, Symmetry};
 
 use crate::ground_task::GroundTask;
 use crate::policy::Policy;
@@ -246,6 +248,8 @@ pub struct PlannerConfig {
     clock_start: Option<Instant>,
     /// `None` for one.
     threads: Option<usize>,
+    /// `None` for the strategy's default (see [`PlannerConfig::with_symmetry`]).
+    symmetry: Option<bool>,
     /// Whether the relaxation is skipped (`Default` leaves every technique on).
     no_relaxation: bool,
     /// Whether AO*'s memo of proven-unsolvable states is off.
@@ -312,6 +316,31 @@ impl PlannerConfig {
     pub fn with_threads(mut self, threads: usize) -> Self {
         self.threads = Some(threads.max(1));
         self
+    }
+
+    /// Switches symmetry reduction on or off. The search finds the task's automorphisms
+    /// (interchangeable agents and objects, from the task's structure, each verified
+    /// exactly), stores one representative per orbit of states and applies one action per
+    /// orbit of actions at a state its symmetries fix. The outcome, the plan's length and a
+    /// policy's depth and size are the same either way; the plan may differ by a symmetry,
+    /// and it is mapped back to the task's real actions. Off, every state is its own
+    /// representative.
+    ///
+    /// Unless set, it is on for the sequential strategies and off for AO*: AO*'s last
+    /// tie-break (the action first in the task's order) is over real actions, which a
+    /// search over representatives does not see, so with it on AO* may return another
+    /// policy of the same depth and size (the image of the one it returns without).
+    #[must_use]
+    pub fn with_symmetry(mut self, on: bool) -> Self {
+        self.symmetry = Some(on);
+        self
+    }
+
+    /// Whether symmetry reduction was switched on or off, or `None` for the strategy's
+    /// default (see [`with_symmetry`](Self::with_symmetry)).
+    #[must_use]
+    pub fn symmetry(&self) -> Option<bool> {
+        self.symmetry
     }
 
     /// Whether a search first tries to prove the goal out of reach by the relaxation of

@@ -4,7 +4,7 @@
 //! delkit parse    -d DOMAIN -p PROBLEM [-l LIB...]
 //! delkit ground   -d DOMAIN -p PROBLEM [-l LIB...] [--json]
 //! delkit export   -d DOMAIN -p PROBLEM [-l LIB...] [-o DIR]
-//! delkit plan     (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) [--strategy aostar|bfs|astar|greedy] [--lenient] [--plank-observability] [--json] [--dot FILE] [--node-limit N] [--time-limit S] [--memory-limit BYTES] [--threads N] [--no-relaxation] [--no-unsolvable-memo] [--quiet | --progress]
+//! delkit plan     (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) [--strategy aostar|bfs|astar|greedy] [--lenient] [--plank-observability] [--json] [--dot FILE] [--node-limit N] [--time-limit S] [--memory-limit BYTES] [--threads N] [--no-relaxation] [--no-unsolvable-memo] [--symmetry | --no-symmetry] [--quiet | --progress]
 //! delkit validate (-d DOMAIN -p PROBLEM [-l LIB...] | --ground-json FILE) (-a ACTION[:EVENT]... | --policy FILE) [--lenient] [--plank-observability] [--json]
 //! delkit audit    [-l LIB...] [--json] [--node-limit N] [--time-limit S] DIR...
 //! delkit trace    -d DOMAIN -p PROBLEM [-l LIB...] -a ACTION[:EVENT]... --family PRED [--group a,b]... [--json]

@@ -14,13 +14,27 @@ pub struct Techniques {
     /// AO* keeps no memo of the states it has proved unsolvable.
     #[arg(long)]
     pub no_unsolvable_memo: bool,
+    /// No symmetry reduction: every state is its own representative (the outcome and the
+    /// plan's length, depth and size are the same; for measuring what it saves). By default
+    /// it is on for bfs, astar and greedy and off for aostar.
+    #[arg(long, conflicts_with = "symmetry")]
+    pub no_symmetry: bool,
+    /// Symmetry reduction for aostar too (a policy of the same depth and size, which may be
+    /// the image of the default one under a symmetry of the task).
+    #[arg(long)]
+    pub symmetry: bool,
 }
 
 impl Techniques {
     /// `config` with these switches.
     pub fn apply(self, config: PlannerConfig) -> PlannerConfig {
-        config
+        let config = config
             .with_relaxation(!self.no_relaxation)
-            .with_unsolvable_memo(!self.no_unsolvable_memo)
+            .with_unsolvable_memo(!self.no_unsolvable_memo);
+        if self.symmetry || self.no_symmetry {
+            config.with_symmetry(self.symmetry)
+        } else {
+            config
+        }
     }
 }
