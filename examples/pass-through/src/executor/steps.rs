@@ -210,23 +210,7 @@ impl Mission {
         let carrier = self.layout.carrier();
         self.robots[carrier.index()].sync();
         let carrier_name = self.robots[carrier.index()].name.clone();
-        let open_at: Vec<Vec<bool>> = self
-            .layout
-            .bay_ids()
-            .map(|b| self.state.open_at(&self.layout.bay(b).name))
-            .collect();
-        let robot = &self.robots[carrier.index()];
-        let (layout, model) = (&self.layout, self.state.model());
-        let evaluated = timed(&mut self.mu_time, || {
-            evaluate_route(
-                layout,
-                robot.node.knowledge().fused(),
-                model,
-                &carrier_name,
-                &open_at,
-                robot.cell(layout),
-            )
-        });
+        let evaluated = self.evaluate_w(carrier, true);
         let query = match evaluated {
             Ok(q) => q,
             Err(e) => {
@@ -477,6 +461,19 @@ impl Mission {
     /// grounding is checked: Proposition 2's hypothesis, no bay observed occupied, is what the
     /// contradiction breaks).
     fn bay_cells_in_w(&mut self, carrier: RobotId, bay: BayId) -> Option<usize> {
+        let query = self.evaluate_w(carrier, false);
+        let interior = self.layout.plan().interior(bay);
+        query.ok().map(|q| cells_in(&q.region, interior))
+    }
+
+    /// Evaluates W over `carrier`'s fused knowledge map and the current model (timed as μ),
+    /// with the carrier's own cell as the route's start when `from_carrier` (no route
+    /// otherwise).
+    fn evaluate_w(
+        &mut self,
+        carrier: RobotId,
+        from_carrier: bool,
+    ) -> Result<RouteQuery, del_mu::MuError> {
         let carrier_name = self.robots[carrier.index()].name.clone();
         let open_at: Vec<Vec<bool>> = self
             .layout
@@ -485,18 +482,17 @@ impl Mission {
             .collect();
         let robot = &self.robots[carrier.index()];
         let (layout, model) = (&self.layout, self.state.model());
-        let query = timed(&mut self.mu_time, || {
+        let start = robot.cell(layout).filter(|_| from_carrier);
+        timed(&mut self.mu_time, || {
             evaluate_route(
                 layout,
                 robot.node.knowledge().fused(),
                 model,
                 &carrier_name,
                 &open_at,
-                None,
+                start,
             )
-        });
-        let interior = layout.plan().interior(bay);
-        query.ok().map(|q| cells_in(&q.region, interior))
+        })
     }
 }
 
