@@ -21,26 +21,7 @@ const AMC_DOMAIN: &str = "domains/Active-Muddy-Child/amc.epddl";
 /// problem_1 is for five: 2^children - 1 initial worlds, one `ask` per child, and every
 /// expansion a product update of the whole model.
 fn muddy_children(children: usize) -> String {
-    let agents: Vec<String> = (1..=children).map(|i| format!("Child{i}")).collect();
-    let muddy: String = (1..=children)
-        .map(|i| {
-            if i <= 3 {
-                format!("(muddy Child{i}) ")
-            } else {
-                format!("(not (muddy Child{i})) ")
-            }
-        })
-        .collect();
-    format!(
-        "(define (problem amc-{children}) (:domain active-muddy-child)
-            (:requirements :equality :list-comprehensions :finitary-S5-theories :modal-goals)
-            (:agents {})
-            (:init (:and {muddy}
-                ([C. All] (exists (?i - agent) (muddy ?i)))
-                (:forall (?i ?j - agent | (/= ?i ?j)) ([C. All] ([Kw. ?i] (muddy ?j))))))
-            (:goal ([Kw. Child1] (muddy Child1))))",
-        agents.join(" ")
-    )
+    common::muddy_child_problem(children, |i| i <= 3)
 }
 
 fn ground_text(

@@ -6,7 +6,7 @@
 
 use del_core::action_type::{ActionKind, ActionType, Observer, ObserverRule, Visibility};
 use del_core::{
-    AgentId, AtomId, Event, EventModel, Formula, KripkeModel, ModelBuilder, Vocabulary, WorldId,
+    AgentId, AtomId, EventModel, Formula, KripkeModel, ModelBuilder, Vocabulary, WorldId,
 };
 use del_plan::ground_task::GroundTask;
 use del_plan::policy::Policy;
@@ -18,7 +18,7 @@ use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
 mod common;
-use common::corpus;
+use common::{corpus, random_task};
 
 /// Agents a and b; atoms p(a), p(b) and q. The swap of a and b maps p(a) to p(b).
 fn vocab() -> Arc<Vocabulary> {
@@ -159,32 +159,8 @@ fn arb_action_pair(index: usize) -> impl Strategy<Value = [EventModel; 2]> {
         let build = |mirror: bool| {
             let f = |g: &Formula| if mirror { swap_formula(g) } else { g.clone() };
             let t = AtomId::new(if mirror { swap_atom(target) } else { target });
-            let events = match kind.kind {
-                ActionKind::Ontic => vec![Event::new(
-                    "e",
-                    f(&pre),
-                    vec![(t, if value { Formula::True } else { Formula::False })],
-                )],
-                ActionKind::Sensing => vec![
-                    Event::epistemic("pos", Formula::and([f(&pre), Formula::atom(t)])),
-                    Event::epistemic(
-                        "neg",
-                        Formula::and([f(&pre), Formula::not(Formula::atom(t))]),
-                    ),
-                ],
-                ActionKind::Announcement if kind.num_events() == 1 => {
-                    vec![Event::epistemic("pos", f(&pre))]
-                }
-                ActionKind::Announcement => vec![
-                    Event::epistemic("pos", f(&pre)),
-                    Event::epistemic("neg", Formula::not(f(&pre))),
-                ],
-            };
-            let other = match kind.visibility {
-                Visibility::Public => Observer::Fully,
-                Visibility::SemiPrivate => Observer::Partially,
-                _ => Observer::Oblivious,
-            };
+            let events = random_task::events_of(kind, f(&pre), t, value);
+            let other = random_task::bystander(kind);
             let (performer, rest) = if mirror { (1, 0) } else { (0, 1) };
             let observers: Vec<(AgentId, ObserverRule)> = vec![
                 (AgentId::new(performer), Observer::Fully.into()),
@@ -336,26 +312,7 @@ fn the_generator_makes_symmetric_tasks() {
 
 /// Active Muddy Child with `n` children, children `first + 1 ..= first + m` muddy.
 fn muddy_child(n: usize, m: usize, first: usize) -> GroundTask {
-    let agents: Vec<String> = (1..=n).map(|i| format!("Child{i}")).collect();
-    let muddy: String = (1..=n)
-        .map(|i| {
-            if i > first && i <= first + m {
-                format!("(muddy Child{i}) ")
-            } else {
-                format!("(not (muddy Child{i})) ")
-            }
-        })
-        .collect();
-    let problem = format!(
-        "(define (problem amc) (:domain active-muddy-child)
-            (:requirements :equality :list-comprehensions :finitary-S5-theories :modal-goals)
-            (:agents {})
-            (:init (:and {muddy}
-                ([C. All] (exists (?i - agent) (muddy ?i)))
-                (:forall (?i ?j - agent | (/= ?i ?j)) ([C. All] ([Kw. ?i] (muddy ?j))))))
-            (:goal ([Kw. Child1] (muddy Child1))))",
-        agents.join(" ")
-    );
+    let problem = common::muddy_child_problem(n, |i| i > first && i <= first + m);
     let domain = corpus("domains/Active-Muddy-Child/amc.epddl");
     del_plan::load(
         del_plan::Source::path(domain),

@@ -22,6 +22,32 @@ pub fn pass_through(file: &str) -> PathBuf {
         .join(file)
 }
 
+/// The Active Muddy Child problem (the corpus's domain) with `children` children, child `i`
+/// (from 1) muddy when `muddy(i)`: 2^children - 1 initial worlds, one `ask` per child, and
+/// every expansion a product update of the whole model. Its goal is Kw Child1 (muddy Child1).
+pub fn muddy_child_problem(children: usize, muddy: impl Fn(usize) -> bool) -> String {
+    let agents: Vec<String> = (1..=children).map(|i| format!("Child{i}")).collect();
+    let literals: String = (1..=children)
+        .map(|i| {
+            if muddy(i) {
+                format!("(muddy Child{i}) ")
+            } else {
+                format!("(not (muddy Child{i})) ")
+            }
+        })
+        .collect();
+    format!(
+        "(define (problem amc-{children}) (:domain active-muddy-child)
+            (:requirements :equality :list-comprehensions :finitary-S5-theories :modal-goals)
+            (:agents {})
+            (:init (:and {literals}
+                ([C. All] (exists (?i - agent) (muddy ?i)))
+                (:forall (?i ?j - agent | (/= ?i ?j)) ([C. All] ([Kw. ?i] (muddy ?j))))))
+            (:goal ([Kw. Child1] (muddy Child1))))",
+        agents.join(" ")
+    )
+}
+
 /// Runs `delkit` with `args`.
 pub fn delkit(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_delkit"))

@@ -105,32 +105,8 @@ pub fn arb_action(index: usize) -> impl Strategy<Value = EventModel> {
     ];
     (kinds, arb_formula(), 0..ATOMS, any::<bool>(), any::<bool>()).prop_map(
         move |(kind, pre, target, value, first_fully)| {
-            let events = match kind.kind {
-                ActionKind::Ontic => vec![Event::new(
-                    "e",
-                    pre,
-                    vec![(
-                        AtomId::new(target),
-                        if value { Formula::True } else { Formula::False },
-                    )],
-                )],
-                ActionKind::Sensing => vec![
-                    Event::epistemic("pos", Formula::and([pre.clone(), atom(target)])),
-                    Event::epistemic("neg", Formula::and([pre, Formula::not(atom(target))])),
-                ],
-                ActionKind::Announcement if kind.num_events() == 1 => {
-                    vec![Event::epistemic("pos", pre)]
-                }
-                ActionKind::Announcement => vec![
-                    Event::epistemic("pos", pre.clone()),
-                    Event::epistemic("neg", Formula::not(pre)),
-                ],
-            };
-            let other = match kind.visibility {
-                Visibility::Public => Observer::Fully,
-                Visibility::SemiPrivate => Observer::Partially,
-                _ => Observer::Oblivious,
-            };
+            let events = events_of(kind, pre, AtomId::new(target), value);
+            let other = bystander(kind);
             let (first, second) = if first_fully {
                 (Observer::Fully, other)
             } else {
@@ -144,6 +120,41 @@ pub fn arb_action(index: usize) -> impl Strategy<Value = EventModel> {
                 .unwrap()
         },
     )
+}
+
+/// The events of an action of `kind` with precondition `pre` on atom `target`: an ontic
+/// action sets it to `value`, a sensing action tells it, an announcement announces `pre`.
+pub fn events_of(kind: ActionType, pre: Formula, target: AtomId, value: bool) -> Vec<Event> {
+    match kind.kind {
+        ActionKind::Ontic => vec![Event::new(
+            "e",
+            pre,
+            vec![(target, if value { Formula::True } else { Formula::False })],
+        )],
+        ActionKind::Sensing => vec![
+            Event::epistemic("pos", Formula::and([pre.clone(), Formula::atom(target)])),
+            Event::epistemic(
+                "neg",
+                Formula::and([pre, Formula::not(Formula::atom(target))]),
+            ),
+        ],
+        ActionKind::Announcement if kind.num_events() == 1 => {
+            vec![Event::epistemic("pos", pre)]
+        }
+        ActionKind::Announcement => vec![
+            Event::epistemic("pos", pre.clone()),
+            Event::epistemic("neg", Formula::not(pre)),
+        ],
+    }
+}
+
+/// How the agent that does not perform an action of `kind` observes it.
+pub fn bystander(kind: ActionType) -> Observer {
+    match kind.visibility {
+        Visibility::Public => Observer::Fully,
+        Visibility::SemiPrivate => Observer::Partially,
+        _ => Observer::Oblivious,
+    }
 }
 
 /// Goals an agent can come to know: a literal, a known literal, or two of them.

@@ -10,6 +10,9 @@ use del_plan::search::{Planner, PlannerConfig, Semantics};
 use pass_through::domain::{Exchange, PassThrough};
 use std::path::Path;
 
+mod common;
+use common::events::events;
+
 fn ground_files(domain: &str, problem: &str) -> Grounding {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("epddl");
     let mut sources = SourceMap::new();
@@ -41,20 +44,6 @@ fn same_as_api(g: &Grounding, exchange: Exchange) {
             .iter()
             .find(|a| a.name() == action.name())
             .unwrap_or_else(|| panic!("{} is not grounded", action.name()));
-        let events = |m: &del_core::EventModel,
-                      vocab: &del_core::Vocabulary|
-         -> Vec<(String, String, bool)> {
-            m.event_ids()
-                .map(|e| {
-                    let event = m.event(e);
-                    (
-                        event.name().to_owned(),
-                        event.precondition().display(vocab).to_string(),
-                        m.designated().contains(e),
-                    )
-                })
-                .collect()
-        };
         let (mine, theirs) = (events(action, api.vocab()), events(ground, &g.vocab));
         assert_eq!(mine, theirs, "{}", action.name());
     }

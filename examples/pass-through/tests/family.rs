@@ -17,6 +17,9 @@ use generator::Family;
 use pass_through::domain::{Exchange, PassThrough, Shape};
 use std::path::Path;
 
+mod common;
+use common::events::events;
+
 fn ground(family: &Family) -> GroundTask {
     load(
         Source::text("domain.epddl", family.domain()),
@@ -24,19 +27,6 @@ fn ground(family: &Family) -> GroundTask {
         &[],
     )
     .unwrap_or_else(|e| panic!("{}: {e}", family.problem_name()))
-}
-
-fn events(m: &del_core::EventModel, vocab: &del_core::Vocabulary) -> Vec<(String, String, bool)> {
-    m.event_ids()
-        .map(|e| {
-            let event = m.event(e);
-            (
-                event.name().to_owned(),
-                event.precondition().display(vocab).to_string(),
-                m.designated().contains(e),
-            )
-        })
-        .collect()
 }
 
 fn atom_names(v: &del_core::Vocabulary) -> Vec<String> {

@@ -11,7 +11,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use del_grid::mapfile::{save_map, write_atomically, SaveOptions};
 use pass_through::executor::{MissionConfig, MissionPlan};
 use pass_through::figures::floor_plan_picture;
@@ -55,35 +55,7 @@ enum Command {
     },
     /// Runs the mission in the simulator: prints Table 4 per world and Table 5 for the set, and
     /// writes run.jsonl, summary.json and policy.dot per world (under DIR/<open> for `all`).
-    Run {
-        /// The world, by its open bay, or `all` for every world of the layout.
-        #[arg(long, default_value = "t2")]
-        open: String,
-        /// The directory to write into (created if absent).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// The seed of the simulator's lidar noise and odometry drift.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// The layout file (default: the report's floor, embedded).
-        #[arg(long)]
-        layout: Option<PathBuf>,
-        /// Print only the tables, not every event as it happens.
-        #[arg(long)]
-        quiet: bool,
-        /// The report's drifted carrier (Section 8): odometry drifting 2.5 mrad per metre and
-        /// a carrier that maps at its odometry's poses, over half a metre off by t2.
-        #[arg(long)]
-        drift: bool,
-        /// Run this policy (JSON, as `delkit plan --json` writes it) instead of planning one;
-        /// it must solve the pass-through problem and name the layout's robots and bays.
-        #[arg(long)]
-        policy: Option<PathBuf>,
-        /// Seconds of simulated time after which a run that has not docked ends with
-        /// `reached_goal: false` and the reason.
-        #[arg(long, default_value_t = 600.0)]
-        time_limit: f64,
-    },
+    Run(RunArgs),
     /// Writes the scene (every box, robot, bay and world's loads, derived from the layout) as
     /// JSON, for a second world implementation such as a MuJoCo scene.
     Scene {
@@ -116,25 +88,7 @@ fn main() -> ExitCode {
             scale,
         } => floorplan(&out, layout.as_deref(), world.as_deref(), scale as usize)
             .map_err(Failure::Failed),
-        Command::Run {
-            open,
-            out,
-            seed,
-            layout,
-            quiet,
-            drift,
-            policy,
-            time_limit,
-        } => run(&RunArgs {
-            open,
-            out,
-            seed,
-            layout,
-            quiet,
-            drift,
-            policy,
-            time_limit,
-        }),
+        Command::Run(args) => run(&args),
         Command::Scene { out, open, layout } => {
             scene(&out, open.as_deref(), layout.as_deref()).map_err(Failure::Failed)
         }
@@ -165,14 +119,34 @@ impl From<String> for Failure {
 }
 
 /// The options of `run`.
+#[derive(Args, Debug)]
 struct RunArgs {
+    /// The world, by its open bay, or `all` for every world of the layout.
+    #[arg(long, default_value = "t2")]
     open: String,
+    /// The directory to write into (created if absent).
+    #[arg(long)]
     out: Option<PathBuf>,
+    /// The seed of the simulator's lidar noise and odometry drift.
+    #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// The layout file (default: the report's floor, embedded).
+    #[arg(long)]
     layout: Option<PathBuf>,
+    /// Print only the tables, not every event as it happens.
+    #[arg(long)]
     quiet: bool,
+    /// The report's drifted carrier (Section 8): odometry drifting 2.5 mrad per metre and
+    /// a carrier that maps at its odometry's poses, over half a metre off by t2.
+    #[arg(long)]
     drift: bool,
+    /// Run this policy (JSON, as `delkit plan --json` writes it) instead of planning one;
+    /// it must solve the pass-through problem and name the layout's robots and bays.
+    #[arg(long)]
     policy: Option<PathBuf>,
+    /// Seconds of simulated time after which a run that has not docked ends with
+    /// `reached_goal: false` and the reason.
+    #[arg(long, default_value_t = 600.0)]
     time_limit: f64,
 }
 

@@ -3,6 +3,8 @@
 //! Ground truth is read only to measure.
 #![allow(dead_code)]
 
+pub mod events;
+
 use del_grid::{Pose2, RegionReading, Thresholds, Verdict};
 use pass_through::layout::{BayId, Layout, Role};
 use pass_through::nav::{
