@@ -1,16 +1,19 @@
 //! del-core benchmarks: product update and evaluation on muddy children (n = 10 and 12, that
-//! is 1 024 and 4 096 worlds), and contraction of a 10^5-world model (plain, and keeping
-//! distributed knowledge).
+//! is 1 024 and 4 096 worlds), contraction of a 10^5-world model (plain, and keeping
+//! distributed knowledge), and one successor of Active Muddy Child's search (update by `ask`
+//! and canonical form) on 2^12, 2^14 and 2^16 worlds.
 //!
 //! Each group measures a baseline in the same run, so results are read as ratios: product
 //! update against cloning the model (one pass over its memory), the bitset evaluator against
-//! the naive reference evaluator, and contraction against computing the generated submodel
-//! (one traversal).
+//! the naive reference evaluator, contraction against computing the generated submodel
+//! (one traversal), and the successor on relations stored by classes against the same
+//! model given by its edges (the generic path).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use del_core::action_type::public_announcement;
+use del_core::KripkeModel;
 use del_core::{reference, DistributedGroups};
-use delkit_benches::{blown_up_model, muddy_children};
+use delkit_benches::{ask, blown_up_model, muddy_children, muddy_children_by_classes};
 use std::hint::black_box;
 
 fn product_update(c: &mut Criterion) {
@@ -112,5 +115,42 @@ fn contraction(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, product_update, evaluation, contraction);
+/// What a breadth-first search does per successor on Active Muddy Child: the product update
+/// by `ask`, then the canonical form of the result. The baseline is the generic path, the
+/// same model with relations given by their edges (compressed rows: per-world successor
+/// lists, sorted and deduplicated in the product, walked world by world); the measured path
+/// is the model with relations stored by classes, as the grounder and contraction leave
+/// every equivalence. Both give the same canonical form.
+fn update_and_contraction(c: &mut Criterion) {
+    let mut group = c.benchmark_group("core/update_contract");
+    group.sample_size(10);
+    for n in [12, 14, 16] {
+        let puzzle = muddy_children(n);
+        let edges = &puzzle.model;
+        let classes = muddy_children_by_classes(n);
+        // The last child: the actual world has it clean, so it does not know, and the
+        // update keeps most of the model.
+        let ask = ask(&puzzle, n - 1);
+        let step = |m: &KripkeModel| m.update(&ask).unwrap().unwrap().model.canonical();
+        assert!(
+            step(edges) == step(&classes),
+            "both paths give one canonical form"
+        );
+        group.bench_with_input(BenchmarkId::new("baseline_edges", n), edges, |b, m| {
+            b.iter(|| black_box(step(m)))
+        });
+        group.bench_with_input(BenchmarkId::new("classes", n), &classes, |b, m| {
+            b.iter(|| black_box(step(m)))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    product_update,
+    evaluation,
+    contraction,
+    update_and_contraction
+);
 criterion_main!(benches);

@@ -17,6 +17,50 @@ pub fn muddy_children(n: usize) -> MuddyChildren {
     MuddyChildren::new(n, &actual)
 }
 
+/// The same muddy-children model as [`muddy_children`], with each child's relation stored by
+/// its classes (the pairs of worlds that differ in the child's own bit), as the grounder
+/// builds the initial states of S5 theories and as contraction stores every equivalence.
+#[must_use]
+pub fn muddy_children_by_classes(n: usize) -> KripkeModel {
+    let puzzle = muddy_children(n);
+    let model = &puzzle.model;
+    let mut builder = ModelBuilder::new(model.vocab().clone());
+    for w in model.worlds() {
+        builder.add_world(model.true_atoms(w).collect::<Vec<_>>());
+    }
+    for (i, &child) in puzzle.children.iter().enumerate() {
+        // Worlds w and w ^ (1 << i) share the class numbered by w with bit i cleared.
+        let classes: Vec<u32> = (0..1u32 << n).map(|w| w & !(1 << i)).collect();
+        builder.set_partition(child, &classes);
+    }
+    for w in model.designated().iter() {
+        builder.designate(w);
+    }
+    builder
+        .build()
+        .expect("the muddy children model is well formed")
+}
+
+/// Active Muddy Child's `ask(child)` on the muddy-children vocabulary: a public sensing of
+/// whether `child` knows whether it is muddy (events `Kw` and `¬Kw`, everyone observing).
+#[must_use]
+pub fn ask(puzzle: &MuddyChildren, child: usize) -> del_core::EventModel {
+    use del_core::{ActionKind, ActionType, Event, Formula, Observer, Visibility};
+    let knows = Formula::knows_whether(puzzle.children[child], Formula::atom(puzzle.muddy[child]));
+    ActionType::new(Visibility::Public, ActionKind::Sensing)
+        .build(
+            &format!("ask_c{child}"),
+            puzzle.model.vocab().clone(),
+            vec![
+                Event::epistemic("pos", knows.clone()),
+                Event::epistemic("neg", Formula::not(knows)),
+            ],
+            &[],
+            Some(Observer::Fully.into()),
+        )
+        .expect("a public sensing action of two events")
+}
+
 /// A model of `copies × 2^n` worlds that contracts to far fewer: `copies` copies of the
 /// muddy-children frame on `n` children, where each child's relation links a world to its
 /// twin in every copy chosen by a fixed pseudo-random pattern, and only the first `visible`

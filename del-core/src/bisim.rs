@@ -68,11 +68,18 @@ pub fn preserving_bisimulation(model: &KripkeModel, groups: &DistributedGroups) 
     let n = model.num_worlds();
     let valuations = model.valuations();
     let mut order: Vec<u32> = (0..n as u32).collect();
-    order.sort_by(|&a, &b| {
-        valuations
-            .world(WorldId::new(a as usize))
-            .cmp(valuations.world(WorldId::new(b as usize)))
-    });
+    // Class numbers depend only on the sorted sequence of valuations, never on how equal
+    // ones are ordered among themselves: an unstable sort gives the same partition.
+    if valuations.stride() == 1 {
+        let words = valuations.as_words();
+        order.sort_unstable_by_key(|&w| words[w as usize]);
+    } else {
+        order.sort_unstable_by(|&a, &b| {
+            valuations
+                .world(WorldId::new(a as usize))
+                .cmp(valuations.world(WorldId::new(b as usize)))
+        });
+    }
     let mut class_of = vec![0u32; n];
     let mut num_classes = number_runs(&order, &mut class_of, |a, b| {
         valuations.world(WorldId::new(a as usize)) == valuations.world(WorldId::new(b as usize))
@@ -104,11 +111,41 @@ pub fn preserving_bisimulation(model: &KripkeModel, groups: &DistributedGroups) 
     }
 }
 
+/// Where one relation's part of a world's signature is kept: per class for a relation stored
+/// by classes (every member of a class reaches the same classes), per world otherwise.
+#[derive(Copy, Clone)]
+enum Slot {
+    /// Index into [`Refiner::by_class`].
+    ByClass(usize),
+    /// Index among the parts kept per world.
+    ByWorld(usize),
+}
+
+/// One class-stored relation's signature parts: for each of its classes, the number of
+/// partition classes its members fall in, then those classes, sorted.
+struct ClassParts<'m> {
+    class_of: &'m [u32],
+    relation: &'m Relation,
+    parts: Vec<u32>,
+    starts: Vec<usize>,
+}
+
 /// The buffers of signature refinement.
+///
+/// A world's signature is its class, then for each agent (in order) and then each group
+/// the number of classes its relation reaches and those classes, sorted; classes are
+/// numbered by the sorted order of the signatures. A relation stored by classes has its
+/// part computed once per class instead of once per world: linear in the worlds where the
+/// per-world lists would be quadratic in the class sizes.
 struct Refiner<'m> {
     model: &'m KripkeModel,
     groups: &'m DistributedGroups,
+    slots: Vec<Slot>,
+    by_class: Vec<ClassParts<'m>>,
+    /// The number of parts kept per world.
+    per_world: usize,
     next_class: Vec<u32>,
+    /// The parts kept per world, world after world.
     signatures: Vec<u32>,
     starts: Vec<usize>,
     scratch: Vec<u32>,
@@ -117,16 +154,43 @@ struct Refiner<'m> {
 impl<'m> Refiner<'m> {
     fn new(model: &'m KripkeModel, groups: &'m DistributedGroups) -> Self {
         let n = model.num_worlds();
-        // A signature is the class, then per relation a length and at least one class in
-        // the usual serial case: sized so that the first round rarely reallocates.
-        let relations = model.vocab().num_agents() + groups.iter().len();
+        let mut slots = Vec::new();
+        let mut by_class = Vec::new();
+        let mut per_world = 0;
+        for a in model.vocab().agents() {
+            let relation = model.relation(a);
+            match relation.classes() {
+                Some(class_of) => {
+                    slots.push(Slot::ByClass(by_class.len()));
+                    by_class.push(ClassParts {
+                        class_of,
+                        relation,
+                        parts: Vec::new(),
+                        starts: Vec::new(),
+                    });
+                }
+                None => {
+                    slots.push(Slot::ByWorld(per_world));
+                    per_world += 1;
+                }
+            }
+        }
+        for _ in groups.iter() {
+            slots.push(Slot::ByWorld(per_world));
+            per_world += 1;
+        }
         Self {
             model,
             groups,
+            slots,
+            by_class,
+            per_world,
             next_class: vec![0u32; n],
-            signatures: Vec::with_capacity(n * (1 + 2 * relations)),
-            starts: Vec::with_capacity(n + 1),
-            scratch: Vec::with_capacity(n),
+            // At least a length and one class per part in the usual serial case: sized so
+            // that the first round rarely reallocates.
+            signatures: Vec::with_capacity(n * 2 * per_world),
+            starts: Vec::with_capacity(n * per_world + 1),
+            scratch: Vec::new(),
         }
     }
 
@@ -138,29 +202,40 @@ impl<'m> Refiner<'m> {
         order: &mut [u32],
         mut num_classes: usize,
     ) -> usize {
-        let model = self.model;
-        let n = model.num_worlds();
         loop {
-            self.signatures.clear();
-            self.starts.clear();
-            for w in 0..n {
-                let w_id = WorldId::new(w);
-                self.starts.push(self.signatures.len());
-                self.signatures.push(class_of[w]);
-                for a in model.vocab().agents() {
-                    self.push_classes(class_of, model.successors(a, w_id));
-                }
-                for group in self.groups.iter() {
-                    self.push_classes(class_of, &model.joint_successors(group, w_id));
-                }
-            }
-            self.starts.push(self.signatures.len());
-            let (signatures, starts) = (&self.signatures, &self.starts);
-            let signature = |w: u32| &signatures[starts[w as usize]..starts[w as usize + 1]];
-            order.sort_by(|&a, &b| signature(a).cmp(signature(b)));
-            let count = number_runs(order, &mut self.next_class, |a, b| {
-                signature(a) == signature(b)
-            });
+            self.compute_parts(class_of);
+            let mut next_class = std::mem::take(&mut self.next_class);
+            let count = {
+                let this = &*self;
+                let part = |w: u32, slot: Slot| -> &[u32] {
+                    match slot {
+                        Slot::ByClass(i) => {
+                            let parts = &this.by_class[i];
+                            let c = parts.class_of[w as usize] as usize;
+                            &parts.parts[parts.starts[c]..parts.starts[c + 1]]
+                        }
+                        Slot::ByWorld(k) => {
+                            let at = w as usize * this.per_world + k;
+                            &this.signatures[this.starts[at]..this.starts[at + 1]]
+                        }
+                    }
+                };
+                let classes = &*class_of;
+                let compare = |a: u32, b: u32| {
+                    classes[a as usize].cmp(&classes[b as usize]).then_with(|| {
+                        for &slot in &this.slots {
+                            let order = part(a, slot).cmp(part(b, slot));
+                            if order.is_ne() {
+                                return order;
+                            }
+                        }
+                        std::cmp::Ordering::Equal
+                    })
+                };
+                order.sort_unstable_by(|&a, &b| compare(a, b));
+                number_runs(order, &mut next_class, |a, b| compare(a, b).is_eq())
+            };
+            self.next_class = next_class;
             // The signature starts with the old class, so the new partition refines the old
             // one: an equal count means an equal partition, but the numbering may still have
             // changed.
@@ -172,16 +247,63 @@ impl<'m> Refiner<'m> {
         }
     }
 
-    /// Appends the sorted, distinct classes of `targets`, after their number.
-    fn push_classes(&mut self, class_of: &[u32], targets: &[WorldId]) {
-        self.scratch.clear();
-        self.scratch
-            .extend(targets.iter().map(|v| class_of[v.index()]));
-        self.scratch.sort_unstable();
-        self.scratch.dedup();
-        self.signatures.push(self.scratch.len() as u32);
-        self.signatures.extend_from_slice(&self.scratch);
+    /// Computes every relation's part of the signatures under `class_of`.
+    fn compute_parts(&mut self, class_of: &[u32]) {
+        let model = self.model;
+        for parts in &mut self.by_class {
+            parts.parts.clear();
+            parts.starts.clear();
+            let classes = parts.relation.num_classes().unwrap_or(0);
+            for c in 0..classes {
+                parts.starts.push(parts.parts.len());
+                push_classes(
+                    &mut parts.parts,
+                    &mut self.scratch,
+                    class_of,
+                    parts.relation.class_members(c),
+                );
+            }
+            parts.starts.push(parts.parts.len());
+        }
+        self.signatures.clear();
+        self.starts.clear();
+        if self.per_world == 0 {
+            return;
+        }
+        for w in model.worlds() {
+            for (a, slot) in model.vocab().agents().zip(&self.slots) {
+                if let Slot::ByWorld(_) = slot {
+                    self.starts.push(self.signatures.len());
+                    push_classes(
+                        &mut self.signatures,
+                        &mut self.scratch,
+                        class_of,
+                        model.successors(a, w),
+                    );
+                }
+            }
+            for group in self.groups.iter() {
+                self.starts.push(self.signatures.len());
+                push_classes(
+                    &mut self.signatures,
+                    &mut self.scratch,
+                    class_of,
+                    &model.joint_successors(group, w),
+                );
+            }
+        }
+        self.starts.push(self.signatures.len());
     }
+}
+
+/// Appends to `out` the number of distinct classes of `targets`, then those classes, sorted.
+fn push_classes(out: &mut Vec<u32>, scratch: &mut Vec<u32>, class_of: &[u32], targets: &[WorldId]) {
+    scratch.clear();
+    scratch.extend(targets.iter().map(|v| class_of[v.index()]));
+    scratch.sort_unstable();
+    scratch.dedup();
+    out.push(scratch.len() as u32);
+    out.extend_from_slice(scratch);
 }
 
 /// The classes (flags by class) that some world reaches through every member of a group but
@@ -222,21 +344,35 @@ fn inexact_classes(
     inexact
 }
 
-/// Canonical forms store relations of at most this many edges in compressed rows, larger
-/// equivalences by their classes.
-const CANONICAL_ROWS_UP_TO: usize = 1 << 16;
+/// Canonical forms store the relations of models of at most this many worlds in compressed
+/// rows (such states are kept packed, from words that are rows), and the equivalences of
+/// larger ones by their classes.
+const ROWS_UP_TO_WORLDS: usize = crate::packed::PACKED_MAX_WORLDS;
 
-/// For a relation stored by `classes` and a partition of its worlds, the class of each
-/// partition block in the quotient: blocks that contain members of one original class are
-/// joined (union-find), and the components numbered.
-fn joined_classes(classes: &[u32], partition: &Partition) -> Vec<u32> {
+/// For a relation stored by `classes` (`num_classes` of them, numbered densely) and a
+/// partition of its worlds, the class of each partition block in the quotient: blocks that
+/// contain members of one original class are joined (union-find), and the components
+/// numbered.
+fn joined_classes(classes: &[u32], num_classes: usize, partition: &Partition) -> Vec<u32> {
+    // A partition into single worlds only renumbers them: each block keeps its world's class.
+    if partition.num_classes() == classes.len() {
+        let mut joined = vec![0u32; classes.len()];
+        for (w, &c) in classes.iter().enumerate() {
+            joined[partition.class_of[w] as usize] = c;
+        }
+        return joined;
+    }
     let mut blocks = UnionFind::new(partition.num_classes());
     // The first block met in each original class stands for the class.
-    let mut first_block = rustc_hash::FxHashMap::default();
+    let mut first_block = vec![u32::MAX; num_classes];
     for (w, &c) in classes.iter().enumerate() {
-        let block = partition.class_of(WorldId::new(w)) as u32;
-        let anchor = *first_block.entry(c).or_insert(block);
-        blocks.union(anchor, block);
+        let block = partition.class_of[w];
+        let anchor = &mut first_block[c as usize];
+        if *anchor == u32::MAX {
+            *anchor = block;
+        } else {
+            blocks.union(*anchor, block);
+        }
     }
     blocks.representatives()
 }
@@ -378,7 +514,10 @@ impl KripkeModel {
     pub fn contract_preserving(&self, groups: &DistributedGroups) -> KripkeModel {
         let generated = self.generated();
         let partition = preserving_bisimulation(&generated, groups);
-        generated.quotient(&partition)
+        let mut quotient = generated.quotient(&partition);
+        // The image of a generated model under a bisimulation is generated.
+        quotient.generated = true;
+        quotient
     }
 
     /// The quotient by a partition that is a bisimulation (classes become worlds, in class
@@ -404,8 +543,9 @@ impl KripkeModel {
                 // stored by classes: two quotient worlds are related when some of their
                 // members share a class, so quotient classes are the components that the
                 // original classes join.
-                if let Some(classes) = self.relation(a).classes() {
-                    return Relation::from_classes(&joined_classes(classes, partition));
+                let relation = self.relation(a);
+                if let (Some(classes), Some(count)) = (relation.classes(), relation.num_classes()) {
+                    return Relation::from_classes(&joined_classes(classes, count, partition));
                 }
                 Relation::from_row_writer(k, |class, row| {
                     row.extend(
@@ -449,7 +589,7 @@ impl KripkeModel {
         // that built them chose.
         model.relations = std::mem::take(&mut model.relations)
             .into_iter()
-            .map(|r| r.normalized(CANONICAL_ROWS_UP_TO))
+            .map(|r| r.normalized(ROWS_UP_TO_WORLDS))
             .collect();
         let mut hasher = FxHasher::default();
         model.num_worlds().hash(&mut hasher);

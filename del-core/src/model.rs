@@ -20,12 +20,12 @@ use std::sync::Arc;
 /// - for an equivalence relation built from its classes (what knowledge relations of S5
 ///   models are), as the members of each class in one array, so that a class of k worlds costs
 ///   k entries instead of k²: a total relation over 20 000 worlds takes 80 kB, not 1.6 GB.
-#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+#[derive(Clone, Debug)]
 pub struct Relation {
     repr: Repr,
 }
 
-#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+#[derive(Clone, Debug)]
 enum Repr {
     Rows {
         offsets: Vec<u32>,
@@ -72,16 +72,15 @@ impl Relation {
     /// dense.
     #[must_use]
     pub fn from_classes(class_of: &[u32]) -> Self {
-        // Renumber classes densely in order of first appearance.
-        let mut dense = rustc_hash::FxHashMap::default();
-        let class_of: Vec<u32> = class_of
-            .iter()
-            .map(|c| {
-                let next = dense.len() as u32;
-                *dense.entry(*c).or_insert(next)
-            })
-            .collect();
-        let k = dense.len();
+        let (class_of, k) = dense_first_appearance(class_of);
+        Self::from_dense_classes(class_of, k)
+    }
+
+    /// The equivalence relation of `class_of`, whose `k` classes are numbered densely in
+    /// order of first appearance (what [`from_classes`](Self::from_classes) makes of any
+    /// numbering): the members are filled in straight from it, with no renumbering.
+    pub(crate) fn from_dense_classes(class_of: Vec<u32>, k: usize) -> Self {
+        debug_assert!(is_dense_first_appearance(&class_of, k));
         let mut offsets = vec![0u32; k + 1];
         for &c in &class_of {
             offsets[c as usize + 1] += 1;
@@ -166,21 +165,27 @@ impl Relation {
     }
 
     /// The relation in the one representation canonical forms use, which depends only on
-    /// the relation itself: compressed rows up to `threshold` edges; above, classes if it is
-    /// an equivalence and rows if not. Two equal relations normalise to equal values.
+    /// the relation itself: over at most `rows_up_to` worlds in compressed rows; over more,
+    /// an equivalence by its classes and any other relation in rows. Two equal relations
+    /// normalise to equal values.
+    ///
+    /// Classes are what every later step wants of a large equivalence: product update, the
+    /// generated submodel, refinement and the quotient all go class by class, and a class
+    /// of k worlds costs k entries instead of k².
     #[must_use]
-    pub(crate) fn normalized(self, threshold: usize) -> Self {
-        let edges = self.num_edges();
+    pub(crate) fn normalized(self, rows_up_to: usize) -> Self {
         match &self.repr {
-            Repr::Classes { .. } if edges <= threshold => {
+            Repr::Classes { .. } if self.num_worlds() <= rows_up_to => {
                 Self::from_row_writer(self.num_worlds(), |w, row| {
                     row.extend_from_slice(self.successors(w))
                 })
             }
-            Repr::Rows { .. } if edges > threshold => match self.equivalence_classes() {
-                Some(classes) => Self::from_classes(&classes),
-                None => self,
-            },
+            Repr::Rows { .. } if self.num_worlds() > rows_up_to => {
+                match self.equivalence_classes() {
+                    Some(classes) => Self::from_classes(&classes),
+                    None => self,
+                }
+            }
             _ => self,
         }
     }
@@ -189,18 +194,21 @@ impl Relation {
     /// exactly its class, itself included).
     fn equivalence_classes(&self) -> Option<Vec<u32>> {
         let n = self.num_worlds();
-        let mut class_of = vec![u32::MAX; n];
+        // Each world's candidate class: the least world it considers possible.
+        let mut class_of = Vec::with_capacity(n);
+        for w in 0..n {
+            class_of.push(self.successors(WorldId::new(w)).first()?.as_u32());
+        }
         for w in 0..n {
             let succ = self.successors(WorldId::new(w));
-            let least = succ.first()?.index();
-            if succ.binary_search(&WorldId::new(w)).is_err() {
-                return None;
-            }
-            if class_of[least] == u32::MAX {
-                class_of[least] = least as u32;
-            }
-            class_of[w] = least as u32;
-            if self.successors(WorldId::new(least)) != succ {
+            let least = class_of[w];
+            // Reflexive, the same successors as the class's least world, and every successor
+            // in the same class: then v ∈ R(w) gives R(v) = R(least) = R(w), which is
+            // symmetric and transitive.
+            if succ.binary_search(&WorldId::new(w)).is_err()
+                || self.successors(WorldId::new(least as usize)) != succ
+                || succ.iter().any(|v| class_of[v.index()] != least)
+            {
                 return None;
             }
         }
@@ -214,6 +222,26 @@ impl Relation {
         match &self.repr {
             Repr::Rows { .. } => None,
             Repr::Classes { class_of, .. } => Some(class_of),
+        }
+    }
+
+    /// The number of classes, when the relation is stored by its classes (the classes of
+    /// [`classes`](Self::classes) are `0..num_classes`).
+    #[must_use]
+    pub fn num_classes(&self) -> Option<usize> {
+        match &self.repr {
+            Repr::Rows { .. } => None,
+            Repr::Classes { offsets, .. } => Some(offsets.len() - 1),
+        }
+    }
+
+    /// The members of class `c`, sorted, when the relation is stored by its classes.
+    pub(crate) fn class_members(&self, c: usize) -> &[WorldId] {
+        match &self.repr {
+            Repr::Rows { .. } => &[],
+            Repr::Classes {
+                offsets, members, ..
+            } => &members[offsets[c] as usize..offsets[c + 1] as usize],
         }
     }
 
@@ -245,6 +273,89 @@ impl Relation {
             self.successors(from).iter().map(move |&to| (from, to))
         })
     }
+}
+
+// A relation stored by classes is determined by its class numbers (they are dense in order
+// of first appearance, and the members are filled in from them): comparing and hashing them
+// alone is exact, and a third of the work.
+impl PartialEq for Relation {
+    fn eq(&self, other: &Self) -> bool {
+        match (&self.repr, &other.repr) {
+            (Repr::Classes { class_of: a, .. }, Repr::Classes { class_of: b, .. }) => a == b,
+            (
+                Repr::Rows { offsets, targets },
+                Repr::Rows {
+                    offsets: other_offsets,
+                    targets: other_targets,
+                },
+            ) => offsets == other_offsets && targets == other_targets,
+            _ => false,
+        }
+    }
+}
+
+impl Eq for Relation {}
+
+impl std::hash::Hash for Relation {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        match &self.repr {
+            Repr::Rows { offsets, targets } => {
+                state.write_u8(0);
+                offsets.hash(state);
+                targets.hash(state);
+            }
+            Repr::Classes { class_of, .. } => {
+                state.write_u8(1);
+                class_of.hash(state);
+            }
+        }
+    }
+}
+
+/// `class_of` renumbered densely in order of first appearance, and the number of classes.
+fn dense_first_appearance(class_of: &[u32]) -> (Vec<u32>, usize) {
+    let max = class_of.iter().copied().max().map_or(0, |m| m as usize + 1);
+    // Class numbers within a small multiple of the worlds (what every operation of this
+    // crate makes) are renumbered through an array, larger ones through a map.
+    if max <= 4 * class_of.len() + 64 {
+        let mut dense = vec![u32::MAX; max];
+        let mut next = 0u32;
+        let renumbered = class_of
+            .iter()
+            .map(|&c| {
+                let slot = &mut dense[c as usize];
+                if *slot == u32::MAX {
+                    *slot = next;
+                    next += 1;
+                }
+                *slot
+            })
+            .collect();
+        return (renumbered, next as usize);
+    }
+    let mut dense = FxHashMap::default();
+    let renumbered = class_of
+        .iter()
+        .map(|c| {
+            let next = dense.len() as u32;
+            *dense.entry(*c).or_insert(next)
+        })
+        .collect();
+    (renumbered, dense.len())
+}
+
+/// Whether `class_of` numbers `k` classes densely in order of first appearance.
+fn is_dense_first_appearance(class_of: &[u32], k: usize) -> bool {
+    let mut next = 0u32;
+    for &c in class_of {
+        if c > next {
+            return false;
+        }
+        if c == next {
+            next += 1;
+        }
+    }
+    next as usize == k
 }
 
 /// The valuations of all worlds, as one flat array of 64-bit words with a fixed stride per
@@ -349,6 +460,11 @@ pub struct KripkeModel {
     pub(crate) relations: Vec<Relation>,
     pub(crate) designated: WorldSet,
     pub(crate) world_names: Option<Vec<String>>,
+    /// Whether every world is known to be reachable from a designated world: set only by
+    /// the operations that guarantee it (product update, the generated submodel, the
+    /// quotient of a generated model, renaming one), so that [`generated`](Self::generated)
+    /// can skip the walk. Anything that changes the designated worlds clears it.
+    pub(crate) generated: bool,
 }
 
 impl KripkeModel {
@@ -371,6 +487,7 @@ impl KripkeModel {
             relations,
             designated,
             world_names,
+            generated: false,
         }
     }
 
@@ -482,6 +599,7 @@ impl KripkeModel {
         }
         let mut model = self.clone();
         model.designated = designated;
+        model.generated = false;
         Ok(model)
     }
 
@@ -492,31 +610,37 @@ impl KripkeModel {
     /// O(|W| + Σ_a |R_a|) time, one bitset of |W| bits.
     #[must_use]
     pub fn reachable_from(&self, from: &WorldSet, agents: &[AgentId]) -> WorldSet {
+        let n = self.num_worlds();
         let mut seen = from.clone();
         let mut stack: Vec<WorldId> = from.iter().collect();
+        let mut unseen = n - stack.len();
         // A relation stored by classes is walked a class at a time: once one member of a
         // class has been expanded, the class holds nothing new, which keeps the walk linear
         // instead of quadratic in the class size.
-        let mut classes_done: Vec<Option<Vec<bool>>> = agents
+        let mut classes_done: Vec<Vec<bool>> = agents
             .iter()
-            .map(|&a| {
-                let rel = self.relation(a);
-                rel.classes()
-                    .map(|c| vec![false; c.iter().max().map_or(0, |&m| m as usize + 1)])
-            })
+            .map(|&a| vec![false; self.relation(a).num_classes().unwrap_or(0)])
             .collect();
-        while let Some(w) = stack.pop() {
-            for (k, &a) in agents.iter().enumerate() {
+        // Once every world is seen nothing is left to find (a product update's result is
+        // generated as it is built, and meets this after one pass).
+        while unseen > 0 {
+            let Some(w) = stack.pop() else { break };
+            for (done, &a) in classes_done.iter_mut().zip(agents) {
                 let rel = self.relation(a);
-                if let (Some(done), Some(classes)) = (&mut classes_done[k], rel.classes()) {
-                    let class = classes[w.index()] as usize;
-                    if std::mem::replace(&mut done[class], true) {
-                        continue;
+                let successors = match rel.classes() {
+                    Some(classes) => {
+                        let class = classes[w.index()] as usize;
+                        if std::mem::replace(&mut done[class], true) {
+                            continue;
+                        }
+                        rel.class_members(class)
                     }
-                }
-                for &v in rel.successors(w) {
+                    None => rel.successors(w),
+                };
+                for &v in successors {
                     if seen.insert(v) {
                         stack.push(v);
+                        unseen -= 1;
                     }
                 }
             }
@@ -603,17 +727,25 @@ impl KripkeModel {
     /// Truth at the designated worlds is unchanged (generated submodels preserve it).
     #[must_use]
     pub fn generated_submodel(&self) -> KripkeModel {
-        self.generated().into_owned()
+        let mut model = self.generated().into_owned();
+        model.generated = true;
+        model
     }
 
     /// The generated submodel, borrowed when every world is reachable (as in the result of
-    /// a product update, which is generated as it is built).
+    /// a product update, which is generated as it is built, and is known to be without a
+    /// walk).
     pub(crate) fn generated(&self) -> Cow<'_, KripkeModel> {
+        if self.generated {
+            return Cow::Borrowed(self);
+        }
         let keep = self.reachable();
         if keep.len() == self.num_worlds() {
             return Cow::Borrowed(self);
         }
-        Cow::Owned(self.restrict_allowing_empty(&keep).0)
+        let mut model = self.restrict_allowing_empty(&keep).0;
+        model.generated = true;
+        Cow::Owned(model)
     }
 
     /// Whether two models share a vocabulary (the same `Arc`, or equal contents).
@@ -975,6 +1107,31 @@ mod tests {
             b.add_edge_by_name("a", "x", "y").unwrap_err().culprit(),
             "y"
         );
+    }
+
+    #[test]
+    fn only_equivalences_normalise_to_classes() {
+        let rows = |edges: &[(usize, usize)]| {
+            Relation::from_edges(
+                3,
+                edges
+                    .iter()
+                    .map(|&(x, y)| (WorldId::new(x), WorldId::new(y))),
+            )
+        };
+        // Reflexive, and each world's successors those of its least successor, but 0 sees 1
+        // and 1 does not see 0: not an equivalence.
+        let lopsided = rows(&[(0, 0), (0, 1), (1, 1), (2, 2)]);
+        assert_eq!(lopsided.equivalence_classes(), None);
+        assert!(lopsided.normalized(0).classes().is_none());
+        let equivalence = rows(&[(0, 0), (0, 2), (2, 0), (2, 2), (1, 1)]);
+        let classes = equivalence.clone().normalized(0);
+        assert_eq!(classes.classes(), Some(&[0, 1, 0][..]));
+        assert!(classes.clone().normalized(3) == equivalence);
+        for w in 0..3 {
+            let w = WorldId::new(w);
+            assert_eq!(classes.successors(w), equivalence.successors(w));
+        }
     }
 
     #[test]

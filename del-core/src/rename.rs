@@ -67,13 +67,16 @@ impl KripkeModel {
             .into_iter()
             .map(|r| r.expect("a permutation reaches every agent"))
             .collect();
-        Ok(KripkeModel::from_parts(
+        let mut renamed = KripkeModel::from_parts(
             vocab.clone(),
             valuations,
             relations,
             self.designated().clone(),
             None,
-        ))
+        );
+        // Renaming keeps every world and edge: a generated model stays generated.
+        renamed.generated = self.generated;
+        Ok(renamed)
     }
 }
 

@@ -144,6 +144,7 @@ impl Update {
             .map(|(event, designated)| {
                 let mut model = self.model.clone();
                 model.designated = designated;
+                model.generated = false;
                 UpdateOutcome {
                     event,
                     model: model.generated_submodel(),
@@ -372,6 +373,8 @@ impl<'m> PreparedModel<'m> {
             (0..seeds.len()).map(WorldId::new),
         );
         update.model.designated = designated;
+        // Every pair was reached from a designated one as the product was built.
+        update.model.generated = true;
         Ok(Some(update))
     }
 }
@@ -493,15 +496,6 @@ fn build_product(
     // Pairs are numbered in the order they are first reached and processed in that order, so
     // each agent's relation can be written straight into compressed rows.
     let num_agents = model.vocab.num_agents();
-    // Each agent has one row per pair; its edges are guessed from the old model's, so that
-    // rows rarely reallocate as they grow.
-    let mut offsets: Vec<Vec<u32>> = (0..num_agents)
-        .map(|_| {
-            let mut row = Vec::with_capacity(max_pairs + 1);
-            row.push(0);
-            row
-        })
-        .collect();
     // An agent whose relation is stored by classes and who observes through one frame that
     // is an equivalence keeps a relation stored by classes: (w, e) and (v, f) are related
     // exactly when w, v share a class and e, f share a frame class. Its pairs are discovered
@@ -518,8 +512,30 @@ fn build_product(
             Some((classes, event_class))
         })
         .collect();
-    let mut keys_done: Vec<rustc_hash::FxHashSet<(u32, usize)>> =
-        vec![Default::default(); num_agents];
+    // A key (world class, event class) is `world class · |E| + event class`: dense, so the
+    // keys met and the product's class numbers are arrays, not hash tables.
+    let mut keys_done: Vec<Vec<bool>> = (0..num_agents)
+        .map(|a| match &class_keys[a] {
+            Some(_) => {
+                let classes = model.relation(AgentId::new(a)).num_classes().unwrap_or(0);
+                vec![false; classes * num_events]
+            }
+            None => Vec::new(),
+        })
+        .collect();
+    // Each agent of rows has one row per pair; its edges are guessed from the old model's,
+    // so that rows rarely reallocate as they grow.
+    let mut offsets: Vec<Vec<u32>> = class_keys
+        .iter()
+        .map(|keyed| match keyed {
+            Some(_) => Vec::new(),
+            None => {
+                let mut row = Vec::with_capacity(max_pairs + 1);
+                row.push(0);
+                row
+            }
+        })
+        .collect();
     let mut targets: Vec<Vec<WorldId>> = model
         .relations
         .iter()
@@ -534,8 +550,8 @@ fn build_product(
         let (w, e) = origin[next];
         for (a, agent_frames) in frames.iter().enumerate() {
             if let Some((classes, event_class)) = &class_keys[a] {
-                let key = (classes[w.index()], event_class[e.index()]);
-                if keys_done[a].insert(key) {
+                let key = classes[w.index()] as usize * num_events + event_class[e.index()];
+                if !std::mem::replace(&mut keys_done[a][key], true) {
                     let frame =
                         &action.frames()[agent_frames.at(w).expect("a fixed frame").index()];
                     for &v in model.successors(AgentId::new(a), w) {
@@ -581,13 +597,23 @@ fn build_product(
         .zip(&class_keys)
         .map(|((offsets, targets), keyed)| match keyed {
             Some((classes, event_class)) => {
-                let keys: Vec<u32> = origin
+                // Pairs are numbered in order, so numbering keys by first appearance is the
+                // dense numbering `Relation::from_classes` would make.
+                let mut number = vec![u32::MAX; model.num_worlds() * num_events];
+                let mut next = 0u32;
+                let class_of: Vec<u32> = origin
                     .iter()
                     .map(|&(w, e)| {
-                        classes[w.index()] * num_events as u32 + event_class[e.index()] as u32
+                        let key = classes[w.index()] as usize * num_events + event_class[e.index()];
+                        let slot = &mut number[key];
+                        if *slot == u32::MAX {
+                            *slot = next;
+                            next += 1;
+                        }
+                        *slot
                     })
                     .collect();
-                Relation::from_classes(&keys)
+                Relation::from_dense_classes(class_of, next as usize)
             }
             None => Relation::from_csr(offsets, targets),
         })
