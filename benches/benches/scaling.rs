@@ -3,12 +3,17 @@
 //! the all-off search of the same case, measured in the same run, is each row's baseline, and
 //! a table of ratios (and of expansions) is printed beside criterion's figures.
 //!
+//! Commutation pruning acts in breadth-first search only, where the family's sequential
+//! problems are decided in a handful of expansions; its on/off case is breadth-first search
+//! on corpus problems whose actions commute in many pairs (Blocks-World,
+//! Collaboration-through-Communication), where it saves generations and meets the same states.
+//!
 //! `cargo bench -p delkit-benches --bench scaling -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use del_plan::ground_task::GroundTask;
 use del_plan::search::{Planner, PlannerConfig, Stats};
-use delkit_benches::median_seconds;
+use delkit_benches::{corpus, load_epddl, median_seconds};
 use pass_through::domain::{Exchange, PassThrough, Shape};
 use std::hint::black_box;
 
@@ -33,13 +38,37 @@ fn task(bays: usize, scouts: usize, carriers: usize) -> GroundTask {
 fn configs() -> Vec<(&'static str, PlannerConfig)> {
     let off = PlannerConfig::new()
         .with_relaxation(false)
-        .with_unsolvable_memo(false);
+        .with_unsolvable_memo(false)
+        .with_commutation(false);
     vec![
         ("all_off", off),
         ("relaxation", off.with_relaxation(true)),
         ("unsolvable_memo", off.with_unsolvable_memo(true)),
+        ("commutation", off.with_commutation(true)),
         ("all_on", PlannerConfig::new()),
     ]
+}
+
+/// Corpus problems for commutation pruning in breadth-first search (domain, problem, under
+/// `domains/`).
+const COMMUTING: &[(&str, &str)] = &[
+    (
+        "Blocks-World/bw.epddl",
+        "Blocks-World/instances/problem_1.epddl",
+    ),
+    (
+        "Collaboration-through-Communication/cc.epddl",
+        "Collaboration-through-Communication/instances/cc_2_2_3/problem_2.epddl",
+    ),
+];
+
+fn corpus_task(domain: &str, problem: &str) -> GroundTask {
+    let root = corpus();
+    load_epddl(
+        &root.join("domains").join(domain),
+        &root.join("domains").join(problem),
+        Some(&root.join("libraries/intermediate.epddl")),
+    )
 }
 
 fn aostar(task: &GroundTask, config: PlannerConfig) -> Stats {
@@ -66,6 +95,15 @@ fn family(c: &mut Criterion) {
             }
         }
     }
+    for (domain, problem) in COMMUTING {
+        let task = corpus_task(domain, problem);
+        for (name, on) in [("commutation_off", false), ("commutation_on", true)] {
+            let config = PlannerConfig::new().with_commutation(on);
+            group.bench_function(format!("{problem}/bfs/{name}"), |b| {
+                b.iter(|| black_box(bfs(&task, config)))
+            });
+        }
+    }
     group.finish();
     report_ratios();
 }
@@ -73,7 +111,9 @@ fn family(c: &mut Criterion) {
 /// Each configuration's median time as a fraction of the all-off search of the same case and
 /// strategy, with its expansions.
 fn report_ratios() {
-    println!("\ncase\tstrategy\ttechniques\texpansions\tstates\tmedian ms\tratio to all off");
+    println!(
+        "\ncase\tstrategy\ttechniques\texpansions\tgenerations\tstates\tmedian ms\tratio to all off"
+    );
     for &(bays, scouts, carriers) in CASES {
         let task = task(bays, scouts, carriers);
         for (strategy, search) in [("aostar", aostar as Search), ("bfs", bfs as Search)] {
@@ -83,13 +123,32 @@ fn report_ratios() {
                 let seconds = median_seconds(5, || search(&task, config));
                 let base = *baseline.get_or_insert(seconds);
                 println!(
-                    "({bays},{scouts},{carriers})\t{strategy}\t{name}\t{}\t{}\t{:.2}\t{:.3}",
+                    "({bays},{scouts},{carriers})\t{strategy}\t{name}\t{}\t{}\t{}\t{:.2}\t{:.3}",
                     stats.expansions,
+                    stats.generations,
                     stats.states,
                     seconds * 1e3,
                     seconds / base
                 );
             }
+        }
+    }
+    for (domain, problem) in COMMUTING {
+        let task = corpus_task(domain, problem);
+        let mut baseline = None;
+        for (name, on) in [("commutation_off", false), ("commutation_on", true)] {
+            let config = PlannerConfig::new().with_commutation(on);
+            let stats = bfs(&task, config);
+            let seconds = median_seconds(5, || bfs(&task, config));
+            let base = *baseline.get_or_insert(seconds);
+            println!(
+                "{problem}\tbfs\t{name}\t{}\t{}\t{}\t{:.2}\t{:.3}",
+                stats.expansions,
+                stats.generations,
+                stats.states,
+                seconds * 1e3,
+                seconds / base
+            );
         }
     }
 }

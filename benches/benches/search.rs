@@ -8,37 +8,11 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use del_core::{Formula, Group};
-use del_plan::epddl::ground::ground;
-use del_plan::epddl::{load_task, SourceMap};
 use del_plan::ground_task::GroundTask;
 use del_plan::search::{Planner, PlannerConfig, Semantics, StateSpace};
+use delkit_benches::{corpus, load_epddl};
 use pass_through::domain::{Exchange, PassThrough, Shape};
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
-
-fn corpus() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/epddl")
-}
-
-fn load(domain: &Path, problem: &Path, library: Option<&Path>) -> GroundTask {
-    let mut sources = SourceMap::new();
-    let d = sources.load(domain).expect("domain file");
-    let p = sources.load(problem).expect("problem file");
-    let libraries: Vec<_> = library
-        .into_iter()
-        .map(|l| sources.load(l).expect("library file"))
-        .collect();
-    let (loaded, diagnostics) = load_task(&mut sources, d, Some(p), &libraries);
-    let loaded = loaded.unwrap_or_else(|| {
-        panic!(
-            "{:?}",
-            diagnostics.first().map(|d| d.display(&sources).to_string())
-        )
-    });
-    ground(&loaded)
-        .unwrap_or_else(|e| panic!("{}", e.display(&sources)))
-        .into()
-}
 
 /// One expansion of the initial state: the unit of work the planners' times are read in.
 fn expand_initial(task: &GroundTask) -> usize {
@@ -186,7 +160,7 @@ fn corpus_bfs(c: &mut Criterion) {
     }
     for (domain, problem) in &problems {
         let dir = corpus().join("domains");
-        let task = load(&dir.join(domain), &dir.join(problem), Some(&library));
+        let task = load_epddl(&dir.join(domain), &dir.join(problem), Some(&library));
         let name = problem.replace("/instances/", "/").replace(".epddl", "");
         let config = PlannerConfig::new().with_semantics(Semantics::Lenient);
         group.bench_function(format!("{name}/baseline_one_expansion"), |b| {

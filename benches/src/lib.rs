@@ -6,7 +6,11 @@
 
 use del_core::puzzles::MuddyChildren;
 use del_core::{AgentId, AtomId, KripkeModel, ModelBuilder, Vocabulary, WorldId};
+use del_plan::epddl::ground::ground;
+use del_plan::epddl::{load_task, SourceMap};
+use del_plan::ground_task::GroundTask;
 use std::hint::black_box;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -87,4 +91,36 @@ pub fn median_seconds<T>(runs: usize, mut f: impl FnMut() -> T) -> f64 {
         .collect();
     times.sort_by(f64::total_cmp);
     times[runs / 2]
+}
+
+/// The public EPDDL corpus (`../shared/epddl` beside the repository).
+#[must_use]
+pub fn corpus() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/epddl")
+}
+
+/// The ground task of an EPDDL domain and problem, with an action-type library if given.
+///
+/// # Panics
+///
+/// When a file cannot be read or has errors: a benchmark's input is fixed.
+#[must_use]
+pub fn load_epddl(domain: &Path, problem: &Path, library: Option<&Path>) -> GroundTask {
+    let mut sources = SourceMap::new();
+    let d = sources.load(domain).expect("domain file");
+    let p = sources.load(problem).expect("problem file");
+    let libraries: Vec<_> = library
+        .into_iter()
+        .map(|l| sources.load(l).expect("library file"))
+        .collect();
+    let (loaded, diagnostics) = load_task(&mut sources, d, Some(p), &libraries);
+    let loaded = loaded.unwrap_or_else(|| {
+        panic!(
+            "{:?}",
+            diagnostics.first().map(|d| d.display(&sources).to_string())
+        )
+    });
+    ground(&loaded)
+        .unwrap_or_else(|e| panic!("{}", e.display(&sources)))
+        .into()
 }

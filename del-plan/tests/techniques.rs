@@ -13,12 +13,16 @@ use proptest::prelude::*;
 
 /// Every technique on (the default), every one off, and each one off alone.
 fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
-    let off = base.with_relaxation(false).with_unsolvable_memo(false);
+    let off = base
+        .with_relaxation(false)
+        .with_unsolvable_memo(false)
+        .with_commutation(false);
     vec![
         ("all on", base),
         ("all off", off),
         ("relaxation alone", off.with_relaxation(true)),
         ("memo alone", off.with_unsolvable_memo(true)),
+        ("commutation alone", off.with_commutation(true)),
     ]
 }
 

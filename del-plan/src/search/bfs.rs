@@ -29,7 +29,9 @@ pub(super) fn search(
     config: PlannerConfig,
     progress: Option<Arc<SearchProgress>>,
 ) -> Result<(Outcome<Sequence>, Stats), SearchError> {
-    let mut space = StateSpace::new(task, config).with_progress(progress);
+    let mut space = StateSpace::new(task, config)
+        .with_move_pruning()
+        .with_progress(progress);
     // The initial contraction (and, with a clock start, grounding) counts in the time limit.
     if let Some(reason) = space.exceeded() {
         return Ok((Outcome::Stopped(reason), space.finish()));
@@ -48,7 +50,7 @@ pub(super) fn search(
     while !queue.is_empty() {
         let take = workers.chunk_size(queue.len());
         let chunk: Vec<usize> = queue.drain(..queue.len().min(take)).collect();
-        workers.compute(&space, &chunk, &mut expansions)?;
+        workers.compute(&space, &chunk, &parent, &mut expansions)?;
         for (&state, expansion) in chunk.iter().zip(&expansions) {
             if let Some(reason) = space.exceeded() {
                 return Ok((Outcome::Stopped(reason), space.finish()));
@@ -127,11 +129,13 @@ impl Workers {
     }
 
     /// Computes the successors of each state of `chunk` into `out` (one expansion per
-    /// state), sharing the chunk out among the workers in contiguous parts.
+    /// state), sharing the chunk out among the workers in contiguous parts; `parent` gives
+    /// the action that first reached each state, for move pruning.
     fn compute(
         &mut self,
         space: &StateSpace<'_>,
         chunk: &[usize],
+        parent: &[(usize, usize)],
         out: &mut Vec<Expansion>,
     ) -> Result<(), SearchError> {
         out.resize_with(chunk.len(), Expansion::default);
@@ -139,7 +143,8 @@ impl Workers {
         let work =
             |states: &[usize], outs: &mut [Expansion], cache: &mut PackedCache, budget: Budget| {
                 states.iter().zip(outs).try_for_each(|(&state, expansion)| {
-                    space.compute(state, false, 0..all, budget, cache, expansion)
+                    let after = Some(parent[state].1).filter(|&a| a != usize::MAX);
+                    space.compute(state, false, 0..all, after, budget, cache, expansion)
                 })
             };
         let outs = &mut out[..chunk.len()];

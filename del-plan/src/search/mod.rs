@@ -18,6 +18,7 @@
 mod aostar;
 mod best_first;
 mod bfs;
+pub mod commutation;
 mod dead_end;
 mod invariants;
 mod progress;
@@ -254,6 +255,8 @@ pub struct PlannerConfig {
     no_relaxation: bool,
     /// Whether AO*'s memo of proven-unsolvable states is off.
     no_unsolvable_memo: bool,
+    /// Whether breadth-first search's move pruning by commuting actions is off.
+    no_commutation: bool,
 }
 
 impl PlannerConfig {
@@ -363,6 +366,24 @@ impl PlannerConfig {
     pub fn with_unsolvable_memo(mut self, on: bool) -> Self {
         self.no_unsolvable_memo = !on;
         self
+    }
+
+    /// Whether breadth-first search skips, at a state first reached by action `a`, the
+    /// actions before `a` in the task's order that commute with it on every state (on by
+    /// default; see [`commutation`] for the test and the proof). It meets the same states in
+    /// the same order and returns the same plan, with fewer generations; the other strategies
+    /// ignore it (AO*'s states serve every path that reaches them, and orders that commute
+    /// meet in one state already).
+    #[must_use]
+    pub fn with_commutation(mut self, on: bool) -> Self {
+        self.no_commutation = !on;
+        self
+    }
+
+    /// Whether breadth-first search's move pruning by commuting actions is on.
+    #[must_use]
+    pub fn commutation(&self) -> bool {
+        !self.no_commutation
     }
 
     /// Whether the relaxation is on.

@@ -1,6 +1,7 @@
 //! The state space the planners share: canonical states with duplicate detection, one place
 //! that decides applicability (strict or lenient), goal tests, and the search limits.
 
+use super::commutation::Commutation;
 use super::invariants::Invariants;
 use super::progress::{ProgressSnapshot, SearchProgress};
 use super::symmetry::{Relabelling, Symmetry};
@@ -441,6 +442,9 @@ pub struct StateSpace<'t> {
     /// The relabelling that made each state's stored representative when it was first met,
     /// from the real successor of the state it was first met from (`None`: the identity).
     relabelled: Vec<Option<Relabelling>>,
+    /// The task's commuting pairs, when move pruning is on
+    /// ([`with_move_pruning`](Self::with_move_pruning)) and some pair commutes.
+    commutation: Option<Commutation>,
     /// The statistics so far.
     pub stats: Stats,
 }
@@ -477,10 +481,24 @@ impl<'t> StateSpace<'t> {
             expansion: Expansion::default(),
             symmetry,
             relabelled: Vec::new(),
+            commutation: None,
             stats: Stats::default(),
         };
         space.intern(&task.initial);
         space
+    }
+
+    /// Turns on move pruning by commuting actions if the configuration has it on
+    /// ([`PlannerConfig::with_commutation`]): [`compute`](Self::compute), told the action
+    /// that first reached a state, skips the earlier actions that commute with it. Sound for
+    /// breadth-first search only, which alone turns it on (see
+    /// [`commutation`](super::commutation)).
+    #[must_use]
+    pub(super) fn with_move_pruning(mut self) -> Self {
+        if self.config.commutation() {
+            self.commutation = Commutation::of(self.actions.iter().map(PackedAction::action));
+        }
+        self
     }
 
     /// Publishes the counters into `progress` as the search runs (see [`report`](Self::report)).
@@ -689,7 +707,15 @@ impl<'t> StateSpace<'t> {
     ) -> Result<bool, SearchError> {
         let mut cache = std::mem::take(&mut self.cache);
         let mut expansion = std::mem::take(&mut self.expansion);
-        let computed = self.compute(id, split, actions, Budget::All, &mut cache, &mut expansion);
+        let computed = self.compute(
+            id,
+            split,
+            actions,
+            None,
+            Budget::All,
+            &mut cache,
+            &mut expansion,
+        );
         self.cache = cache;
         let stopped = match computed {
             Ok(()) => self.intern_expansion(&expansion, visit),
@@ -706,11 +732,16 @@ impl<'t> StateSpace<'t> {
     ///
     /// After each action the limits of `budget` are checked; once one is passed, the
     /// remaining actions are not applied and `out.stopped` says which limit it was.
+    ///
+    /// `after` is the action by which state `id` was first met, for move pruning (breadth-first
+    /// search gives it; see [`with_move_pruning`](Self::with_move_pruning)).
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn compute(
         &self,
         id: usize,
         split: bool,
         actions: std::ops::Range<usize>,
+        after: Option<usize>,
         budget: Budget,
         cache: &mut PackedCache,
         out: &mut Expansion,
@@ -731,8 +762,18 @@ impl<'t> StateSpace<'t> {
             Some(symmetry) => symmetry.symmetric_actions(at.model(), self.actions.len()),
             None => Vec::new(),
         };
+        // Move pruning holds where the state is stored as the real successor of its first
+        // parent; a relabelled representative names its actions in another frame.
+        let commuting = self
+            .commutation
+            .as_ref()
+            .zip(after)
+            .filter(|_| self.relabelled[id].is_none());
         for action in actions {
             if symmetric.get(action) == Some(&true) {
+                continue;
+            }
+            if commuting.is_some_and(|(commutation, after)| commutation.skips(after, action)) {
                 continue;
             }
             self.compute_one(&at, check_strictly, action, split, cache, out)?;

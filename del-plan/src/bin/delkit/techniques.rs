@@ -14,6 +14,11 @@ pub struct Techniques {
     /// AO* keeps no memo of the states it has proved unsolvable.
     #[arg(long)]
     pub no_unsolvable_memo: bool,
+    /// bfs does not skip, at a state first reached by an action, the earlier actions that
+    /// commute with it on every state (the plan and the states met are the same; for
+    /// measuring the generations it saves).
+    #[arg(long)]
+    pub no_commutation: bool,
     /// No symmetry reduction: every state is its own representative (the outcome and the
     /// plan's length, depth and size are the same; for measuring what it saves). By default
     /// it is on for bfs, astar and greedy and off for aostar.
@@ -30,7 +35,8 @@ impl Techniques {
     pub fn apply(self, config: PlannerConfig) -> PlannerConfig {
         let config = config
             .with_relaxation(!self.no_relaxation)
-            .with_unsolvable_memo(!self.no_unsolvable_memo);
+            .with_unsolvable_memo(!self.no_unsolvable_memo)
+            .with_commutation(!self.no_commutation);
         if self.symmetry || self.no_symmetry {
             config.with_symmetry(self.symmetry)
         } else {
