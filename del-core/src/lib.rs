@@ -50,6 +50,7 @@ pub mod action_type;
 pub mod bisim;
 mod blame;
 mod check;
+mod class_product;
 mod distributed;
 mod dot;
 pub mod error;

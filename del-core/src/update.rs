@@ -17,6 +17,7 @@
 //! `Semantics::Strict`, or `Semantics::Lenient` for this module's plain reading).
 
 use crate::check::Evaluator;
+use crate::class_product::{class_product, ClassKeys};
 use crate::error::{CheckError, EventError, EventErrorKind};
 use crate::event::{EventModel, Observability};
 use crate::formula::Formula;
@@ -473,6 +474,12 @@ fn resolve_frames(
 
 /// Builds the pairs reachable from `seeds` (which get the first ids, in order), their edges
 /// and valuations.
+///
+/// Where every agent's relation is stored by classes and observed through one frame that is
+/// an equivalence, the pairs are found by [`class_product`] and numbered seeds first, then in
+/// order of (world, event); otherwise by a walk from the seeds, numbered in the order they are
+/// first reached. The two give the same model up to the order of its worlds
+/// (`tests/s5_fast_paths.rs`), so the same canonical form.
 fn build_product(
     evaluator: &Evaluator<'_>,
     action: &EventModel,
@@ -481,6 +488,58 @@ fn build_product(
     seeds: &[(WorldId, EventId)],
 ) -> Update {
     let model = evaluator.model();
+    // An agent whose relation is stored by classes and who observes through one frame that
+    // is an equivalence keeps a relation stored by classes: (w, e) and (v, f) are related
+    // exactly when w, v share a class and e, f share a frame class.
+    let class_keys: Vec<Option<ClassKeys<'_>>> = frames
+        .iter()
+        .enumerate()
+        .map(|(a, agent_frames)| {
+            let relation = model.relation(AgentId::new(a));
+            let (classes, num_classes) = (relation.classes()?, relation.num_classes()?);
+            let AgentFrames::Everywhere(q) = agent_frames else {
+                return None;
+            };
+            let event_class = frame_classes(&action.frames()[q.index()])?;
+            Some(ClassKeys {
+                classes,
+                num_classes,
+                event_class,
+            })
+        })
+        .collect();
+    let (origin, relations) = if !class_keys.is_empty() && class_keys.iter().all(Option::is_some) {
+        let keys: Vec<ClassKeys<'_>> = class_keys.into_iter().flatten().collect();
+        class_product(model.num_worlds(), pre, &keys, seeds)
+    } else {
+        walk_product(model, action, pre, frames, &class_keys, seeds)
+    };
+    let valuations = product_valuations(evaluator, action, &origin);
+    let designated = WorldSet::empty(origin.len());
+    Update {
+        model: KripkeModel::from_parts(
+            model.vocab.clone(),
+            valuations,
+            relations,
+            designated,
+            None,
+        ),
+        origin,
+    }
+}
+
+/// The pairs reachable from `seeds` by a walk, numbered in the order they are first reached,
+/// and the relations over them: in compressed rows, or by classes for the agents with
+/// `class_keys` (whose pairs are discovered once per key, which keeps the product linear in
+/// the worlds).
+fn walk_product(
+    model: &KripkeModel,
+    action: &EventModel,
+    pre: &[WorldSet],
+    frames: &[AgentFrames],
+    class_keys: &[Option<ClassKeys<'_>>],
+    seeds: &[(WorldId, EventId)],
+) -> (Vec<(WorldId, EventId)>, Vec<Relation>) {
     let num_events = action.num_events();
     let mut id_of = vec![u32::MAX; model.num_worlds() * num_events];
     // There are at most |W|·|E| pairs: reserving them all spares every reallocation.
@@ -496,30 +555,11 @@ fn build_product(
     // Pairs are numbered in the order they are first reached and processed in that order, so
     // each agent's relation can be written straight into compressed rows.
     let num_agents = model.vocab.num_agents();
-    // An agent whose relation is stored by classes and who observes through one frame that
-    // is an equivalence keeps a relation stored by classes: (w, e) and (v, f) are related
-    // exactly when w, v share a class and e, f share a frame class. Its pairs are discovered
-    // once per such class pair, which keeps the product linear in the worlds.
-    let class_keys: Vec<Option<(&[u32], Vec<usize>)>> = frames
-        .iter()
-        .enumerate()
-        .map(|(a, agent_frames)| {
-            let classes = model.relation(AgentId::new(a)).classes()?;
-            let AgentFrames::Everywhere(q) = agent_frames else {
-                return None;
-            };
-            let event_class = frame_classes(&action.frames()[q.index()])?;
-            Some((classes, event_class))
-        })
-        .collect();
     // A key (world class, event class) is `world class · |E| + event class`: dense, so the
     // keys met and the product's class numbers are arrays, not hash tables.
     let mut keys_done: Vec<Vec<bool>> = (0..num_agents)
         .map(|a| match &class_keys[a] {
-            Some(_) => {
-                let classes = model.relation(AgentId::new(a)).num_classes().unwrap_or(0);
-                vec![false; classes * num_events]
-            }
+            Some(keys) => vec![false; keys.num_classes * num_events],
             None => Vec::new(),
         })
         .collect();
@@ -539,7 +579,7 @@ fn build_product(
     let mut targets: Vec<Vec<WorldId>> = model
         .relations
         .iter()
-        .zip(&class_keys)
+        .zip(class_keys)
         .map(|(rel, keyed)| match keyed {
             Some(_) => Vec::new(),
             None => Vec::with_capacity(rel.num_edges().min(max_pairs * max_pairs)),
@@ -549,8 +589,8 @@ fn build_product(
     while next < origin.len() {
         let (w, e) = origin[next];
         for (a, agent_frames) in frames.iter().enumerate() {
-            if let Some((classes, event_class)) = &class_keys[a] {
-                let key = classes[w.index()] as usize * num_events + event_class[e.index()];
+            if let Some(keys) = &class_keys[a] {
+                let key = keys.key((w, e), num_events);
                 if !std::mem::replace(&mut keys_done[a][key], true) {
                     let frame =
                         &action.frames()[agent_frames.at(w).expect("a fixed frame").index()];
@@ -594,33 +634,24 @@ fn build_product(
     let relations = offsets
         .into_iter()
         .zip(targets)
-        .zip(&class_keys)
+        .zip(class_keys)
         .map(|((offsets, targets), keyed)| match keyed {
-            Some((classes, event_class)) => {
-                // Pairs are numbered in order, so numbering keys by first appearance is the
-                // dense numbering `Relation::from_classes` would make.
-                let mut number = vec![u32::MAX; model.num_worlds() * num_events];
-                let mut next = 0u32;
-                let class_of: Vec<u32> = origin
-                    .iter()
-                    .map(|&(w, e)| {
-                        let key = classes[w.index()] as usize * num_events + event_class[e.index()];
-                        let slot = &mut number[key];
-                        if *slot == u32::MAX {
-                            *slot = next;
-                            next += 1;
-                        }
-                        *slot
-                    })
-                    .collect();
-                Relation::from_dense_classes(class_of, next as usize)
-            }
+            Some(keys) => keys.relation(&origin, num_events),
             None => Relation::from_csr(offsets, targets),
         })
         .collect();
+    (origin, relations)
+}
 
-    // Postconditions are evaluated once over the old model, and only for the events some pair
-    // has, then read per pair.
+/// The valuation of each pair of `origin`: its world's, with the event's postconditions
+/// applied. Postconditions are evaluated once over the old model, and only for the events
+/// some pair has, then read per pair.
+fn product_valuations(
+    evaluator: &Evaluator<'_>,
+    action: &EventModel,
+    origin: &[(WorldId, EventId)],
+) -> Valuations {
+    let model = evaluator.model();
     let mut posts: Vec<Option<Vec<(crate::ids::AtomId, WorldSet)>>> =
         vec![None; action.num_events()];
     let mut valuations = Valuations::with_capacity(model.vocab.num_atoms(), origin.len());
@@ -638,17 +669,7 @@ fn build_product(
             valuations.set(WorldId::new(new), *p, ext.contains(w));
         }
     }
-    let designated = WorldSet::empty(origin.len());
-    Update {
-        model: KripkeModel::from_parts(
-            model.vocab.clone(),
-            valuations,
-            relations,
-            designated,
-            None,
-        ),
-        origin,
-    }
+    valuations
 }
 
 /// The class of each event when `frame` is an equivalence relation (numbered by its least

@@ -161,12 +161,10 @@ proptest! {
             let plain = by_edges.update(action).unwrap();
             prop_assert_eq!(fast.is_some(), plain.is_some());
             let (Some(fast), Some(plain)) = (fast, plain) else { continue };
-            prop_assert_eq!(&fast.origin, &plain.origin);
+            // The same pairs, related alike; the fast path numbers them in another order.
+            prop_assert!(same_update_up_to_order(&fast, &plain));
             for a in fast.model.vocab().agents() {
                 prop_assert!(fast.model.relation(a).classes().is_some());
-                for w in fast.model.worlds() {
-                    prop_assert_eq!(fast.model.successors(a, w), plain.model.successors(a, w));
-                }
             }
             prop_assert_eq!(fast.model.canonical().model().num_worlds(), plain.model.canonical().model().num_worlds());
         }

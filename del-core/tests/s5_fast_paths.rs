@@ -147,6 +147,7 @@ proptest! {
             let plain = by_edges.update(action).unwrap();
             prop_assert_eq!(fast.is_some(), plain.is_some());
             let (Some(fast), Some(plain)) = (fast, plain) else { continue };
+            prop_assert!(same_update_up_to_order(&fast, &plain));
             prop_assert!(fast.model.canonical() == plain.model.canonical());
             let (fast, plain) = (fast.outcomes(), plain.outcomes());
             prop_assert_eq!(fast.len(), plain.len());

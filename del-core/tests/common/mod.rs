@@ -342,3 +342,41 @@ pub fn every_group() -> DistributedGroups {
     }
     groups
 }
+
+/// Whether two updates of the same model by the same action have the same worlds (the same
+/// pairs of old world and event, the same valuations and designation) and the same relations,
+/// whatever order each numbers its worlds in.
+pub fn same_update_up_to_order(x: &del_core::Update, y: &del_core::Update) -> bool {
+    if x.origin.len() != y.origin.len() {
+        return false;
+    }
+    let index: std::collections::HashMap<_, usize> = y
+        .origin
+        .iter()
+        .enumerate()
+        .map(|(i, &pair)| (pair, i))
+        .collect();
+    let Some(image): Option<Vec<usize>> = x
+        .origin
+        .iter()
+        .map(|pair| index.get(pair).copied())
+        .collect()
+    else {
+        return false;
+    };
+    let (m, n) = (&x.model, &y.model);
+    m.worlds().all(|w| {
+        let v = WorldId::new(image[w.index()]);
+        m.valuations().world(w) == n.valuations().world(v)
+            && m.is_designated(w) == n.is_designated(v)
+            && m.vocab().agents().all(|a| {
+                let mut mapped: Vec<WorldId> = m
+                    .successors(a, w)
+                    .iter()
+                    .map(|u| WorldId::new(image[u.index()]))
+                    .collect();
+                mapped.sort_unstable();
+                mapped == n.successors(a, v)
+            })
+    })
+}
