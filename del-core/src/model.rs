@@ -18,8 +18,11 @@ use std::sync::Arc;
 ///
 /// - in general, in compressed sparse rows: `targets[offsets[w]..offsets[w + 1]]`;
 /// - for an equivalence relation built from its classes (what knowledge relations of S5
-///   models are), as the members of each class in one array, so that a class of k worlds costs
-///   k entries instead of k²: a total relation over 20 000 worlds takes 80 kB, not 1.6 GB.
+///   models are), by the class of each world, so that a class of k worlds costs k entries
+///   instead of k²: a total relation over 20 000 worlds takes 80 kB, not 1.6 GB. The members
+///   of each class, which successor lists are read from, are filled in on first use: the
+///   steps of a search (product update, contraction, the knowledge operators) go by class
+///   numbers alone, so most states never pay for them.
 #[derive(Clone, Debug)]
 pub struct Relation {
     repr: Repr,
@@ -32,12 +35,44 @@ enum Repr {
         targets: Vec<WorldId>,
     },
     Classes {
-        /// The class of each world.
+        /// The class of each world, numbered densely in order of first appearance.
         class_of: Vec<u32>,
-        /// `members[offsets[c]..offsets[c + 1]]` is class `c`, sorted.
-        offsets: Vec<u32>,
-        members: Vec<WorldId>,
+        num_classes: usize,
+        /// The members of each class, filled in when successors are first asked for.
+        members: std::sync::OnceLock<ClassMembers>,
     },
+}
+
+/// The members of each class of a relation stored by classes.
+#[derive(Clone, Debug)]
+struct ClassMembers {
+    /// `members[offsets[c]..offsets[c + 1]]` is class `c`, sorted.
+    offsets: Vec<u32>,
+    members: Vec<WorldId>,
+}
+
+impl ClassMembers {
+    fn of(class_of: &[u32], k: usize) -> Self {
+        let mut offsets = vec![0u32; k + 1];
+        for &c in class_of {
+            offsets[c as usize + 1] += 1;
+        }
+        for c in 0..k {
+            offsets[c + 1] += offsets[c];
+        }
+        let mut fill = offsets.clone();
+        let mut members = vec![WorldId::new(0); class_of.len()];
+        // Worlds are visited in increasing order, so each class comes out sorted.
+        for (w, &c) in class_of.iter().enumerate() {
+            members[fill[c as usize] as usize] = WorldId::new(w);
+            fill[c as usize] += 1;
+        }
+        Self { offsets, members }
+    }
+
+    fn class(&self, c: usize) -> &[WorldId] {
+        &self.members[self.offsets[c] as usize..self.offsets[c + 1] as usize]
+    }
 }
 
 impl Relation {
@@ -78,29 +113,27 @@ impl Relation {
 
     /// The equivalence relation of `class_of`, whose `k` classes are numbered densely in
     /// order of first appearance (what [`from_classes`](Self::from_classes) makes of any
-    /// numbering): the members are filled in straight from it, with no renumbering.
+    /// numbering): kept as it is, with no renumbering.
     pub(crate) fn from_dense_classes(class_of: Vec<u32>, k: usize) -> Self {
         debug_assert!(is_dense_first_appearance(&class_of, k));
-        let mut offsets = vec![0u32; k + 1];
-        for &c in &class_of {
-            offsets[c as usize + 1] += 1;
-        }
-        for c in 0..k {
-            offsets[c + 1] += offsets[c];
-        }
-        let mut fill = offsets.clone();
-        let mut members = vec![WorldId::new(0); class_of.len()];
-        // Worlds are visited in increasing order, so each class comes out sorted.
-        for (w, &c) in class_of.iter().enumerate() {
-            members[fill[c as usize] as usize] = WorldId::new(w);
-            fill[c as usize] += 1;
-        }
         Self {
             repr: Repr::Classes {
                 class_of,
-                offsets,
-                members,
+                num_classes: k,
+                members: std::sync::OnceLock::new(),
             },
+        }
+    }
+
+    /// The members of every class (filled in on first use).
+    fn members(&self) -> Option<&ClassMembers> {
+        match &self.repr {
+            Repr::Rows { .. } => None,
+            Repr::Classes {
+                class_of,
+                num_classes,
+                members,
+            } => Some(members.get_or_init(|| ClassMembers::of(class_of, *num_classes))),
         }
     }
 
@@ -153,13 +186,9 @@ impl Relation {
             Repr::Rows { offsets, targets } => {
                 &targets[offsets[w.index()] as usize..offsets[w.index() + 1] as usize]
             }
-            Repr::Classes {
-                class_of,
-                offsets,
-                members,
-            } => {
+            Repr::Classes { class_of, .. } => {
                 let c = class_of[w.index()] as usize;
-                &members[offsets[c] as usize..offsets[c + 1] as usize]
+                self.class_members(c)
             }
         }
     }
@@ -231,18 +260,13 @@ impl Relation {
     pub fn num_classes(&self) -> Option<usize> {
         match &self.repr {
             Repr::Rows { .. } => None,
-            Repr::Classes { offsets, .. } => Some(offsets.len() - 1),
+            Repr::Classes { num_classes, .. } => Some(*num_classes),
         }
     }
 
     /// The members of class `c`, sorted, when the relation is stored by its classes.
     pub(crate) fn class_members(&self, c: usize) -> &[WorldId] {
-        match &self.repr {
-            Repr::Rows { .. } => &[],
-            Repr::Classes {
-                offsets, members, ..
-            } => &members[offsets[c] as usize..offsets[c + 1] as usize],
-        }
+        self.members().map_or(&[], |members| members.class(c))
     }
 
     /// Whether `(from, to)` is an edge.
@@ -259,10 +283,17 @@ impl Relation {
     pub fn num_edges(&self) -> usize {
         match &self.repr {
             Repr::Rows { targets, .. } => targets.len(),
-            Repr::Classes { offsets, .. } => offsets
-                .windows(2)
-                .map(|p| ((p[1] - p[0]) as usize).pow(2))
-                .sum(),
+            Repr::Classes {
+                class_of,
+                num_classes,
+                ..
+            } => {
+                let mut sizes = vec![0usize; *num_classes];
+                for &c in class_of {
+                    sizes[c as usize] += 1;
+                }
+                sizes.iter().map(|k| k * k).sum()
+            }
         }
     }
 

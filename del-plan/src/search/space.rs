@@ -94,9 +94,12 @@ pub fn step_prepared(
 /// Whether every agent considers every world itself possible.
 fn all_reflexive(model: &KripkeModel) -> bool {
     model.vocab().agents().all(|a| {
-        model
-            .worlds()
-            .all(|w| model.successors(a, w).binary_search(&w).is_ok())
+        // A relation stored by classes is an equivalence: reflexive without reading its
+        // successor lists (which a large state's classes would otherwise fill in).
+        model.relation(a).classes().is_some()
+            || model
+                .worlds()
+                .all(|w| model.successors(a, w).binary_search(&w).is_ok())
     })
 }
 
