@@ -1,7 +1,8 @@
 //! Oracle tests of commutation pruning: the static test (`search::commutation::commute`)
-//! against product updates in both orders on random states, and breadth-first search with
-//! move pruning against the search without it (the same plan, the same states met in the
-//! same order, never more generations), on random tasks and on the corpus.
+//! against product updates in both orders on random states; breadth-first search with move
+//! pruning against the search without it (the same plan, the same states met in the same
+//! order, never more generations), and AO* with its successor lookup against AO* without it
+//! (the same policy and the same statistics), on random tasks and on the corpus.
 
 mod common;
 
@@ -217,8 +218,45 @@ fn bfs_agrees(task: &GroundTask, base: PlannerConfig) -> Result<(), String> {
     Ok(())
 }
 
+/// AO* with the successor lookup and without: the same outcome and policy, and the same
+/// expansions, generations and states (a lookup hands the search what computing would).
+fn aostar_agrees(task: &GroundTask, base: PlannerConfig) -> Result<(), String> {
+    let run = |on: bool| {
+        Planner::new(task, base.with_commutation(on))
+            .aostar()
+            .unwrap()
+    };
+    let (with, with_stats) = run(true);
+    let (without, without_stats) = run(false);
+    if matches!(with, Outcome::Stopped(_)) || matches!(without, Outcome::Stopped(_)) {
+        return Ok(());
+    }
+    let counts = |s: &del_plan::search::Stats| (s.expansions, s.generations, s.states);
+    if with != without || counts(&with_stats) != counts(&without_stats) {
+        return Err(format!(
+            "with: {with:?} {with_stats:?}; without: {without:?} {without_stats:?}"
+        ));
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
+
+    #[test]
+    fn successor_lookup_changes_no_statistic(
+        task in prop_oneof![arb_task_with(false), arb_task_with(true)],
+        lenient in any::<bool>(),
+        bound in any::<bool>(),
+    ) {
+        let base = PlannerConfig::new()
+            .with_semantics(semantics(lenient))
+            .with_depth_bound(bound)
+            .with_node_limit(20_000);
+        if let Err(e) = aostar_agrees(&task, base) {
+            prop_assert!(false, "{}", e);
+        }
+    }
 
     #[test]
     fn move_pruning_meets_the_same_states(
@@ -266,6 +304,9 @@ fn move_pruning_meets_the_same_states_on_the_corpus() {
                     .with_node_limit(50_000)
                     .with_relaxation(false);
                 bfs_agrees(&task, base).unwrap_or_else(|e| panic!("{problem}: {e}"));
+                if !symmetry {
+                    aostar_agrees(&task, base).unwrap_or_else(|e| panic!("{problem}: {e}"));
+                }
             }
         }
     }

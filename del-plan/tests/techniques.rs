@@ -16,13 +16,15 @@ fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
     let off = base
         .with_relaxation(false)
         .with_unsolvable_memo(false)
-        .with_commutation(false);
+        .with_commutation(false)
+        .with_depth_bound(false);
     vec![
         ("all on", base),
         ("all off", off),
         ("relaxation alone", off.with_relaxation(true)),
         ("memo alone", off.with_unsolvable_memo(true)),
         ("commutation alone", off.with_commutation(true)),
+        ("depth bound alone", off.with_depth_bound(true)),
     ]
 }
 

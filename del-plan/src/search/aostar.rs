@@ -13,7 +13,8 @@
 //!
 //! 1. **AO*** computes the least depth. OR nodes are states, an action's AND node splits the
 //!    state into its outcomes (the designated worlds grouped by designated event: what the
-//!    executor observes). The heuristic, 0 at goal states and 1 elsewhere, is admissible.
+//!    executor observes). The heuristic is 0 at goal states and elsewhere the admissible
+//!    [`DepthBound`] (with [`PlannerConfig::with_depth_bound`]; 1 without it).
 //!    The search expands every unexpanded tip of the best partial solution graph, then
 //!    revises values to the fixed point of the Bellman equations over the expanded nodes,
 //!    propagating changes from the new tips upwards (values above the number of states are
@@ -25,6 +26,7 @@
 //! Both phases share one state space, so `expansions` counts each state whose successors
 //! were computed once.
 
+use super::depth_bound::DepthBound;
 use super::space::StateSpace;
 use super::symmetry::Relabelling;
 use super::unsolvable::UnsolvableMemo;
@@ -62,13 +64,22 @@ struct Graph<'t> {
     parents: Vec<Vec<usize>>,
     /// The states proved unsolvable, for good.
     unsolvable: UnsolvableMemo,
+    /// The admissible depth bound that values start from, when it is on.
+    bound: Option<DepthBound>,
 }
 
 impl<'t> Graph<'t> {
     fn grow(&mut self) -> Result<(), SearchError> {
         while self.value.len() < self.space.len() {
             let id = self.value.len();
-            let h = if self.space.is_goal(id)? { 0 } else { 1 };
+            let h = if self.space.is_goal(id)? {
+                0
+            } else if let Some(bound) = &self.bound {
+                let space = &mut self.space;
+                bound.at(|test| space.satisfies(id, test))?
+            } else {
+                1
+            };
             self.value.push(h);
             self.ands.push(None);
             self.best.push(None);
@@ -246,13 +257,18 @@ pub(super) fn search(
     // the real task's action order (see `PlannerConfig::with_symmetry`).
     let config = config.with_symmetry(config.symmetry().unwrap_or(false));
     let mut graph = Graph {
-        space: StateSpace::new(task, config).with_progress(progress),
+        space: StateSpace::new(task, config)
+            .with_successor_lookup()
+            .with_progress(progress),
         ands: Vec::new(),
         value: Vec::new(),
         best: Vec::new(),
         expanded: Vec::new(),
         parents: Vec::new(),
         unsolvable: UnsolvableMemo::new(config.unsolvable_memo()),
+        bound: config
+            .depth_bound()
+            .then(|| DepthBound::of(task.actions.iter().map(|a| &**a), &task.goal)),
     };
     if let Some(reason) = graph.space.exceeded() {
         return Ok((Outcome::Stopped(reason), graph.space.finish()));

@@ -110,8 +110,35 @@
 //! to every other parent, and a policy is not a path (after `a` the best policy may apply `b`
 //! on one outcome only, where `b` first would not be as small). And orders that commute already
 //! meet in one state under duplicate detection, so no pruning of this kind saves AO* an
-//! expansion; only the product updates of an expansion could be saved. The planner therefore
-//! applies the rule in breadth-first search alone (`StateSpace::with_move_pruning`).
+//! expansion. What commutation can save AO* is the product updates of an expansion.
+//!
+//! # Successor lookup in AO\*
+//!
+//! **Rule.** When a state t was met as the result of an action a with one designated event at
+//! a state q whose every action has been tried (t = q·a, recorded as t's *derivation*; any
+//! such q and a will do, whichever path met t first), an action b with `commute(a, b)` is
+//! not computed at t but looked up: if b was not applicable at q, it is not applicable at t;
+//! if it was, with outcomes r_f (by designated event f) and whole result W, and a has been
+//! tried at W and at every r_f, then b at t has the outcomes (f, r_f·a) and the whole result
+//! W·a, read off the stored results. When any of these is not known, b is computed.
+//!
+//! **Theorem.** With the rule, every expansion hands the search exactly the results (the
+//! same stored states, events and order) that computing them would: the search is the same,
+//! with the same statistics, and only the product updates looked up are saved.
+//!
+//! *Proof.* a has one designated event, so t is the whole result of a at q, its designated
+//! worlds all the (w, e) for designated w of q. If b is not applicable at q, it is not at
+//! q·a (theorem above, a being applicable at q). If it is, b at t = q·a is isomorphic to a at
+//! q·b, outcome by outcome: the designated worlds (w, e, f) of the outcome f are those
+//! (w, f, e) of a's only outcome at q·b's outcome f, which is that outcome's whole result, so
+//! b's outcomes at t are the f that occur at q, in the same order, and each is the state
+//! r_f·a; the whole result is W·a likewise. The state space stores bisimilar states as one
+//! state, so these are the stored ids that computing would intern. The derivation is a fact
+//! about the states t and q, not about the path by which the search came to t, so the lookup
+//! holds under duplicate detection, for every parent of t. ∎
+//!
+//! Under symmetry reduction the stored results are representatives in other frames, and
+//! the lookup is off (`StateSpace::with_successor_lookup`).
 //!
 //! [`KripkeModel::strict_extension`]: del_core::KripkeModel::strict_extension
 //! [`Observability::Conditional`]: del_core::Observability::Conditional
@@ -182,6 +209,139 @@ impl Commutation {
     }
 }
 
+/// What the successor lookup found for an action at a state.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(super) enum Looked {
+    /// The action is not applicable there.
+    NotApplicable,
+    /// Its results: the whole result and the outcomes by designated event, as stored ids.
+    Applied {
+        whole: usize,
+        outcomes: Vec<(EventId, usize)>,
+    },
+}
+
+/// AO*'s successor lookup (see the [module](self)): the results of every state whose every
+/// action was tried, and a derivation of each state by an action with one designated event.
+///
+/// # Complexity
+///
+/// A lookup is two binary searches per outcome over a state's applicable actions; the
+/// table keeps three words per applicable action and one per outcome of every state
+/// recorded.
+#[derive(Debug)]
+pub(super) struct Successors {
+    commutation: Commutation,
+    /// Whether each action has exactly one designated event.
+    single: FixedBitSet,
+    /// A state q and an action a with one designated event such that the state is q·a.
+    derived: Vec<Option<(u32, u32)>>,
+    /// The span in `applied` of each state whose every action was tried.
+    recorded: Vec<Option<(u32, u32)>>,
+    /// (action, whole result, span of its outcomes in `outcomes`), by state, in action order.
+    applied: Vec<(u32, u32, u32, u32)>,
+    outcomes: Vec<(EventId, u32)>,
+    /// Where the state being recorded starts in `applied`.
+    start: usize,
+}
+
+impl Successors {
+    /// The lookup for `actions`, or `None` if no two of them commute.
+    pub(super) fn of<'a>(actions: impl IntoIterator<Item = &'a EventModel>) -> Option<Self> {
+        let actions: Vec<&EventModel> = actions.into_iter().collect();
+        let commutation = Commutation::of(actions.iter().copied())?;
+        let mut single = FixedBitSet::with_capacity(actions.len());
+        for (k, action) in actions.iter().enumerate() {
+            single.set(k, action.designated().len() == 1);
+        }
+        Some(Self {
+            commutation,
+            single,
+            derived: Vec::new(),
+            recorded: Vec::new(),
+            applied: Vec::new(),
+            outcomes: Vec::new(),
+            start: 0,
+        })
+    }
+
+    /// Starts recording the results of `state`, every action of which is being tried.
+    pub(super) fn begin(&mut self, _state: usize) {
+        self.start = self.applied.len();
+    }
+
+    /// Records that `action` at `state` has the whole result `whole` and `outcomes`.
+    pub(super) fn push(
+        &mut self,
+        state: usize,
+        action: usize,
+        whole: usize,
+        outcomes: &[(EventId, usize)],
+    ) {
+        let first = self.outcomes.len();
+        self.outcomes
+            .extend(outcomes.iter().map(|&(event, id)| (event, id as u32)));
+        self.applied.push((
+            action as u32,
+            whole as u32,
+            first as u32,
+            self.outcomes.len() as u32,
+        ));
+        if self.single.contains(action) && whole != state {
+            if self.derived.len() <= whole {
+                self.derived.resize(whole + 1, None);
+            }
+            self.derived[whole].get_or_insert((state as u32, action as u32));
+        }
+    }
+
+    /// Ends the record of `state`: its results are complete.
+    pub(super) fn finish(&mut self, state: usize) {
+        if self.recorded.len() <= state {
+            self.recorded.resize(state + 1, None);
+        }
+        self.recorded[state] = Some((self.start as u32, self.applied.len() as u32));
+    }
+
+    /// The recorded results of `action` at `state`: `None` if `state` is not recorded,
+    /// `Some(None)` if the action is not applicable there.
+    fn results(&self, state: usize, action: usize) -> Option<Option<(u32, u32, u32)>> {
+        let (start, end) = (*self.recorded.get(state)?)?;
+        let entries = &self.applied[start as usize..end as usize];
+        Some(
+            entries
+                .binary_search_by_key(&(action as u32), |e| e.0)
+                .ok()
+                .map(|i| (entries[i].1, entries[i].2, entries[i].3)),
+        )
+    }
+
+    /// The whole result of `action` (one designated event) at `state`, if recorded.
+    fn after(&self, state: usize, action: usize) -> Option<usize> {
+        let (whole, _, _) = self.results(state, action)??;
+        Some(whole as usize)
+    }
+
+    /// The results of `b` at `state` by the rule of the [module](self), or `None` when they
+    /// must be computed.
+    pub(super) fn look_up(&self, state: usize, b: usize) -> Option<Looked> {
+        let (q, a) = (*self.derived.get(state)?)?;
+        let (q, a) = (q as usize, a as usize);
+        if !self.commutation.commute(a, b) {
+            return None;
+        }
+        let Some((whole, first, end)) = self.results(q, b)? else {
+            return Some(Looked::NotApplicable);
+        };
+        let whole = self.after(whole as usize, a)?;
+        let outcomes = self.outcomes[first as usize..end as usize]
+            .iter()
+            .map(|&(event, r)| Some((event, self.after(r as usize, a)?)))
+            .collect::<Option<Vec<_>>>()?;
+        Some(Looked::Applied { whole, outcomes })
+    }
+}
+
 /// Whether `a` and `b` commute on every state (the conditions of the [module](self)); `false`
 /// whenever that cannot be shown from the event models alone.
 #[must_use]
@@ -189,8 +349,9 @@ pub fn commute(a: &EventModel, b: &EventModel) -> bool {
     Footprint::of(a).commutes_with(&Footprint::of(b))
 }
 
-/// What [`commute`] needs to know of one action.
-struct Footprint {
+/// What [`commute`] needs to know of one action (or of one formula: what it reads).
+#[derive(Debug)]
+pub(super) struct Footprint {
     /// Fixed frames only, and no dynamic modality in any formula.
     plain: bool,
     /// The atoms some postcondition assigns.
@@ -210,17 +371,35 @@ struct Footprint {
 }
 
 impl Footprint {
-    fn of(action: &EventModel) -> Self {
-        let vocab = action.vocab();
-        let mut footprint = Footprint {
+    fn empty(atoms: usize, agents: usize) -> Self {
+        Footprint {
             plain: true,
-            writes: FixedBitSet::with_capacity(vocab.num_atoms()),
-            reads: FixedBitSet::with_capacity(vocab.num_atoms()),
-            knowers: FixedBitSet::with_capacity(vocab.num_agents()),
-            blind: FixedBitSet::with_capacity(vocab.num_agents()),
+            writes: FixedBitSet::with_capacity(atoms),
+            reads: FixedBitSet::with_capacity(atoms),
+            knowers: FixedBitSet::with_capacity(agents),
+            blind: FixedBitSet::with_capacity(agents),
             jointly_blind: false,
             distributed: false,
-        };
+        }
+    }
+
+    /// What `formula` reads: its atoms and knowers.
+    pub(super) fn of_formula(formula: &Formula, atoms: usize, agents: usize) -> Self {
+        let mut footprint = Footprint::empty(atoms, agents);
+        footprint.read(formula, agents);
+        footprint
+    }
+
+    /// Whether the action of footprint `self` may change the truth of the formula that
+    /// `formula` read, at some world: `false` only when the formula is invariant under it
+    /// (the lemma of the [module](self)).
+    pub(super) fn touches(&self, formula: &Footprint) -> bool {
+        !(formula.plain && self.plain && formula.invariant_under(self))
+    }
+
+    pub(super) fn of(action: &EventModel) -> Self {
+        let vocab = action.vocab();
+        let mut footprint = Footprint::empty(vocab.num_atoms(), vocab.num_agents());
         for e in action.event_ids() {
             let event = action.event(e);
             footprint.read(event.precondition(), vocab.num_agents());

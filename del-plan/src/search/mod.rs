@@ -20,6 +20,7 @@ mod best_first;
 mod bfs;
 pub mod commutation;
 mod dead_end;
+pub mod depth_bound;
 mod invariants;
 mod progress;
 mod relaxation;
@@ -257,6 +258,8 @@ pub struct PlannerConfig {
     no_unsolvable_memo: bool,
     /// Whether breadth-first search's move pruning by commuting actions is off.
     no_commutation: bool,
+    /// Whether AO* starts its values from 1 instead of the depth bound.
+    no_depth_bound: bool,
 }
 
 impl PlannerConfig {
@@ -371,9 +374,12 @@ impl PlannerConfig {
     /// Whether breadth-first search skips, at a state first reached by action `a`, the
     /// actions before `a` in the task's order that commute with it on every state (on by
     /// default; see [`commutation`] for the test and the proof). It meets the same states in
-    /// the same order and returns the same plan, with fewer generations; the other strategies
-    /// ignore it (AO*'s states serve every path that reaches them, and orders that commute
-    /// meet in one state already).
+    /// the same order and returns the same plan, with fewer generations (AO* does not prune
+    /// so: its states serve every path that reaches them, and orders that commute meet in one
+    /// state already). In AO* (without symmetry reduction) it looks up instead
+    /// of computing the results of an action that commutes with the one a state was derived
+    /// by, where the results at the state it was derived from are known: the same search,
+    /// with fewer product updates.
     #[must_use]
     pub fn with_commutation(mut self, on: bool) -> Self {
         self.no_commutation = !on;
@@ -384,6 +390,23 @@ impl PlannerConfig {
     #[must_use]
     pub fn commutation(&self) -> bool {
         !self.no_commutation
+    }
+
+    /// Whether AO* estimates a state's depth by the admissible [`depth_bound`] (on by
+    /// default) instead of by 1: the layers of actions that must still act, world by world,
+    /// before the goal can hold. The least depth, the policy and its size are the same; AO*
+    /// expands fewer states, and a state with a world from which no layer leads to the goal
+    /// is known unsolvable before it is expanded.
+    #[must_use]
+    pub fn with_depth_bound(mut self, on: bool) -> Self {
+        self.no_depth_bound = !on;
+        self
+    }
+
+    /// Whether AO*'s depth bound is on.
+    #[must_use]
+    pub fn depth_bound(&self) -> bool {
+        !self.no_depth_bound
     }
 
     /// Whether the relaxation is on.

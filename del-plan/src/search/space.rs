@@ -1,7 +1,7 @@
 //! The state space the planners share: canonical states with duplicate detection, one place
 //! that decides applicability (strict or lenient), goal tests, and the search limits.
 
-use super::commutation::Commutation;
+use super::commutation::{Commutation, Looked, Successors};
 use super::invariants::Invariants;
 use super::progress::{ProgressSnapshot, SearchProgress};
 use super::symmetry::{Relabelling, Symmetry};
@@ -223,13 +223,22 @@ pub struct Applied {
     pub outcome_relabellings: Vec<Option<Relabelling>>,
 }
 
+/// Where an expansion's result is: a span of its words, a canonical model of its own, or a
+/// state already stored (looked up by commutation instead of computed).
+#[derive(Copy, Clone, Debug)]
+enum Pending {
+    Packed(usize, usize),
+    General(usize),
+    Known(usize),
+}
+
 /// One state's successors, computed and not yet interned: packed results as spans of one
-/// word buffer, the rare larger ones as canonical models.
+/// word buffer, the rare larger ones as canonical models, and those looked up as ids.
 #[derive(Debug, Default)]
 pub(super) struct Expansion {
     words: Vec<u64>,
-    /// Each result: a span of `words`, or an index into `general`.
-    results: Vec<Result<(usize, usize), usize>>,
+    /// Each result.
+    results: Vec<Pending>,
     /// The relabelling each result was mapped to its representative by (symmetry
     /// reduction), parallel to `results`.
     relabellings: Vec<Option<Relabelling>>,
@@ -245,6 +254,10 @@ pub(super) struct Expansion {
     /// first `checked` results (counted only near a node limit).
     fresh: Vec<usize>,
     checked: usize,
+    /// The state expanded, and whether every action was tried at it (nothing skipped by
+    /// symmetry or move pruning): what AO*'s successor lookup records.
+    state: usize,
+    complete: bool,
 }
 
 impl Expansion {
@@ -259,6 +272,7 @@ impl Expansion {
         self.general_bytes = 0;
         self.fresh.clear();
         self.checked = 0;
+        self.complete = false;
     }
 
     /// The bytes the results would add to the table, as it counts them.
@@ -271,12 +285,13 @@ impl Expansion {
     fn count_fresh(&mut self, table: &StateTable) -> usize {
         for k in self.checked..self.results.len() {
             let known = match self.results[k] {
-                Ok((start, end)) => {
+                Pending::Packed(start, end) => {
                     let packed = PackedRef::from_words(&self.words[start..end])
                         .expect("the words of a packed update");
                     table.find_packed(packed).is_some()
                 }
-                Err(g) => table.find_canonical(&self.general[g]).is_some(),
+                Pending::General(g) => table.find_canonical(&self.general[g]).is_some(),
+                Pending::Known(_) => true,
             };
             if !known && !self.fresh.iter().any(|&f| self.same_result(f, k)) {
                 self.fresh.push(k);
@@ -288,10 +303,27 @@ impl Expansion {
 
     fn same_result(&self, a: usize, b: usize) -> bool {
         match (self.results[a], self.results[b]) {
-            (Ok((s, e)), Ok((t, f))) => self.words[s..e] == self.words[t..f],
-            (Err(g), Err(h)) => self.general[g] == self.general[h],
+            (Pending::Packed(s, e), Pending::Packed(t, f)) => self.words[s..e] == self.words[t..f],
+            (Pending::General(g), Pending::General(h)) => self.general[g] == self.general[h],
             _ => false,
         }
+    }
+
+    /// Records `action`'s results as the stored states `whole` and `outcomes` (looked up).
+    fn push_known(&mut self, action: usize, whole: usize, outcomes: &[(EventId, usize)]) {
+        let mut known = |id: usize| {
+            self.results.push(Pending::Known(id));
+            self.relabellings.push(None);
+            self.results.len() - 1
+        };
+        let whole = known(whole);
+        let first = self.outcomes.len();
+        for &(event, id) in outcomes {
+            let result = known(id);
+            self.outcomes.push((event, result));
+        }
+        self.applied
+            .push((action, whole, first..self.outcomes.len()));
     }
 
     fn push_packed(&mut self, packed: PackedRef<'_>, reduce: Option<Reduce<'_>>) -> usize {
@@ -306,7 +338,7 @@ impl Expansion {
         }
         let start = self.words.len();
         self.words.extend_from_slice(packed.words());
-        self.results.push(Ok((start, self.words.len())));
+        self.results.push(Pending::Packed(start, self.words.len()));
         self.relabellings.push(None);
         self.results.len() - 1
     }
@@ -337,12 +369,12 @@ impl Expansion {
             CanonicalForm::Packed(packed) => {
                 let start = self.words.len();
                 self.words.extend_from_slice(packed.as_packed_ref().words());
-                self.results.push(Ok((start, self.words.len())));
+                self.results.push(Pending::Packed(start, self.words.len()));
             }
             CanonicalForm::General(canonical) => {
                 self.general_bytes += model_bytes(canonical.model());
                 self.general.push(canonical);
-                self.results.push(Err(self.general.len() - 1));
+                self.results.push(Pending::General(self.general.len() - 1));
             }
         }
         self.relabellings.push(relabelling);
@@ -372,12 +404,13 @@ pub(super) enum Budget {
 /// The id of result `k` of an expansion in `table`, adding it if new.
 fn intern_result(table: &mut StateTable, expansion: &Expansion, k: usize) -> usize {
     match expansion.results[k] {
-        Ok((start, end)) => {
+        Pending::Packed(start, end) => {
             let packed = PackedRef::from_words(&expansion.words[start..end])
                 .expect("the words of a packed update");
             table.intern_packed(packed).0
         }
-        Err(g) => table.intern_canonical(expansion.general[g].clone()).0,
+        Pending::General(g) => table.intern_canonical(expansion.general[g].clone()).0,
+        Pending::Known(id) => id,
     }
 }
 
@@ -445,6 +478,9 @@ pub struct StateSpace<'t> {
     /// The task's commuting pairs, when move pruning is on
     /// ([`with_move_pruning`](Self::with_move_pruning)) and some pair commutes.
     commutation: Option<Commutation>,
+    /// AO*'s successor lookup by commuting actions, when it is on
+    /// ([`with_successor_lookup`](Self::with_successor_lookup)).
+    successors: Option<Successors>,
     /// The statistics so far.
     pub stats: Stats,
 }
@@ -482,6 +518,7 @@ impl<'t> StateSpace<'t> {
             symmetry,
             relabelled: Vec::new(),
             commutation: None,
+            successors: None,
             stats: Stats::default(),
         };
         space.intern(&task.initial);
@@ -497,6 +534,20 @@ impl<'t> StateSpace<'t> {
     pub(super) fn with_move_pruning(mut self) -> Self {
         if self.config.commutation() {
             self.commutation = Commutation::of(self.actions.iter().map(PackedAction::action));
+        }
+        self
+    }
+
+    /// Turns on the successor lookup by commuting actions if the configuration has
+    /// commutation on and there is no symmetry reduction: an action that commutes with the
+    /// one a state was derived by has its results looked up in the results of the state it
+    /// was derived from, when those are known, instead of computed (see
+    /// [`commutation`](super::commutation)). It changes no result and no statistic but the
+    /// time.
+    #[must_use]
+    pub(super) fn with_successor_lookup(mut self) -> Self {
+        if self.config.commutation() && self.symmetry.is_none() {
+            self.successors = Successors::of(self.actions.iter().map(PackedAction::action));
         }
         self
     }
@@ -769,6 +820,9 @@ impl<'t> StateSpace<'t> {
             .as_ref()
             .zip(after)
             .filter(|_| self.relabelled[id].is_none());
+        out.state = id;
+        out.complete =
+            actions == (0..self.actions.len()) && symmetric.is_empty() && after.is_none();
         for action in actions {
             if symmetric.get(action) == Some(&true) {
                 continue;
@@ -776,7 +830,18 @@ impl<'t> StateSpace<'t> {
             if commuting.is_some_and(|(commutation, after)| commutation.skips(after, action)) {
                 continue;
             }
-            self.compute_one(&at, check_strictly, action, split, cache, out)?;
+            let looked = self
+                .successors
+                .as_ref()
+                .filter(|_| split)
+                .and_then(|successors| successors.look_up(id, action));
+            match looked {
+                Some(Looked::NotApplicable) => continue,
+                Some(Looked::Applied { whole, outcomes }) => {
+                    out.push_known(action, whole, &outcomes)
+                }
+                None => self.compute_one(&at, check_strictly, action, split, cache, out)?,
+            }
             if let Some(reason) = self.over_budget(budget, out) {
                 out.stopped = Some(reason);
                 break;
@@ -905,6 +970,10 @@ impl<'t> StateSpace<'t> {
         expansion: &Expansion,
         mut visit: impl FnMut(&mut Self, Applied) -> Result<bool, SearchError>,
     ) -> Result<bool, SearchError> {
+        let record = expansion.complete && expansion.stopped.is_none();
+        if let Some(successors) = self.successors.as_mut().filter(|_| record) {
+            successors.begin(expansion.state);
+        }
         for (action, whole, outcomes) in &expansion.applied {
             let whole_id = self.intern_result(expansion, *whole);
             let outcome_relabellings: Vec<Option<Relabelling>> = expansion.outcomes
@@ -926,6 +995,9 @@ impl<'t> StateSpace<'t> {
                 self.stopped.get_or_insert(reason);
                 return Ok(true);
             }
+            if let Some(successors) = self.successors.as_mut().filter(|_| record) {
+                successors.push(expansion.state, *action, whole_id, &outcomes);
+            }
             let applied = Applied {
                 action: *action,
                 whole: whole_id,
@@ -940,6 +1012,9 @@ impl<'t> StateSpace<'t> {
         if let Some(reason) = &expansion.stopped {
             self.stopped.get_or_insert_with(|| reason.clone());
             return Ok(true);
+        }
+        if let Some(successors) = self.successors.as_mut().filter(|_| record) {
+            successors.finish(expansion.state);
         }
         Ok(false)
     }

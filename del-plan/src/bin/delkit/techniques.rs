@@ -15,10 +15,14 @@ pub struct Techniques {
     #[arg(long)]
     pub no_unsolvable_memo: bool,
     /// bfs does not skip, at a state first reached by an action, the earlier actions that
-    /// commute with it on every state (the plan and the states met are the same; for
-    /// measuring the generations it saves).
+    /// commute with it on every state, and aostar does not look their results up (the plan
+    /// and the states met are the same; for measuring what it saves).
     #[arg(long)]
     pub no_commutation: bool,
+    /// AO* starts every value at 1 instead of the depth bound (the layers of actions that
+    /// must still act before the goal can hold; the policy is the same).
+    #[arg(long)]
+    pub no_depth_bound: bool,
     /// No symmetry reduction: every state is its own representative (the outcome and the
     /// plan's length, depth and size are the same; for measuring what it saves). By default
     /// it is on for bfs, astar and greedy and off for aostar.
@@ -36,7 +40,8 @@ impl Techniques {
         let config = config
             .with_relaxation(!self.no_relaxation)
             .with_unsolvable_memo(!self.no_unsolvable_memo)
-            .with_commutation(!self.no_commutation);
+            .with_commutation(!self.no_commutation)
+            .with_depth_bound(!self.no_depth_bound);
         if self.symmetry || self.no_symmetry {
             config.with_symmetry(self.symmetry)
         } else {
