@@ -3,10 +3,11 @@
 //! the all-off search of the same case, measured in the same run, is each row's baseline, and
 //! a table of ratios (and of expansions) is printed beside criterion's figures.
 //!
-//! Commutation pruning acts in breadth-first search only, where the family's sequential
-//! problems are decided in a handful of expansions; its on/off case is breadth-first search
-//! on corpus problems whose actions commute in many pairs (Blocks-World,
-//! Collaboration-through-Communication), where it saves generations and meets the same states.
+//! Commutation prunes breadth-first search, where the family's sequential problems are
+//! decided in a handful of expansions, so its on/off case there is breadth-first search on
+//! corpus problems whose actions commute in many pairs (Blocks-World,
+//! Collaboration-through-Communication); in AO* it looks successors up instead of computing
+//! them (the same expansions, less time), and the depth bound saves AO* expansions.
 //!
 //! `cargo bench -p delkit-benches --bench scaling -- --warm-up-time 1 --measurement-time 3`
 
@@ -39,12 +40,14 @@ fn configs() -> Vec<(&'static str, PlannerConfig)> {
     let off = PlannerConfig::new()
         .with_relaxation(false)
         .with_unsolvable_memo(false)
-        .with_commutation(false);
+        .with_commutation(false)
+        .with_depth_bound(false);
     vec![
         ("all_off", off),
         ("relaxation", off.with_relaxation(true)),
         ("unsolvable_memo", off.with_unsolvable_memo(true)),
         ("commutation", off.with_commutation(true)),
+        ("depth_bound", off.with_depth_bound(true)),
         ("all_on", PlannerConfig::new()),
     ]
 }
