@@ -416,6 +416,12 @@ impl From<del_plan::ground_json::ImportError> for Error {
     }
 }
 
+impl From<del_plan::ground_json::ExportError> for Error {
+    fn from(e: del_plan::ground_json::ExportError) -> Self {
+        Error::Value(format!("the task cannot be written as ground JSON: {e}"))
+    }
+}
+
 impl From<del_mu::ParseError> for Error {
     fn from(e: del_mu::ParseError) -> Self {
         Error::parse_at(format!("mu formula: {e}"), e.line(), e.column())

@@ -3,17 +3,18 @@
 
 use crate::arrays::{self, Checked};
 use crate::error::{Error, Result};
-use crate::guard::{detached, guarded};
+use crate::guard::detached;
+use crate::numbers;
 use crate::steps::type_name;
 use del_grid::inflate::inflate;
 use del_grid::mapfile::{load_map, save_map, ImageFormat, MapMode, SaveOptions};
 use del_grid::{
     render, GridGeometry, KnowledgeMap as RustKnowledgeMap, OccupancyGrid as RustGrid, Pose2,
-    Region, RegionReading, SourceId, Thresholds,
+    Region, RegionReading, SourceId, Thresholds, Verdict,
 };
 use fixedbitset::FixedBitSet;
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict};
+use pyo3::types::{PyBytes, PyDict, PyList};
 use std::path::PathBuf;
 
 /// `(x, y)` or `(x, y, yaw)`, metres and radians.
@@ -28,6 +29,33 @@ fn origin(value: &Bound<'_, PyAny>) -> Result<Pose2> {
         "origin: expected (x, y) or (x, y, yaw) in metres and radians, got {}",
         type_name(value)
     )))
+}
+
+/// A cell `(x, y)`: two non-negative integers.
+fn cell(value: &Bound<'_, PyAny>) -> Result<(usize, usize)> {
+    let expected = || {
+        Error::Type(format!(
+            "cell: expected (x, y), two ints >= 0, got {}",
+            type_name(value)
+        ))
+    };
+    let items: Vec<Bound<'_, PyAny>> = match value.cast::<pyo3::types::PyTuple>() {
+        Ok(t) => t.iter().collect(),
+        Err(_) => match value.cast::<PyList>() {
+            Ok(l) => l.iter().collect(),
+            Err(_) => return Err(expected()),
+        },
+    };
+    match items.as_slice() {
+        [x, y] => Ok((
+            numbers::natural(x, "cell x")?,
+            numbers::natural(y, "cell y")?,
+        )),
+        _ => Err(Error::Value(format!(
+            "cell: expected (x, y), got {} values",
+            items.len()
+        ))),
+    }
 }
 
 fn geometry_repr(g: &GridGeometry) -> String {
@@ -90,10 +118,11 @@ impl OccupancyGrid {
     #[pyo3(signature = (data, resolution, origin = None))]
     fn from_numpy(
         data: &Bound<'_, PyAny>,
-        resolution: f64,
+        resolution: &Bound<'_, PyAny>,
         origin: Option<&Bound<'_, PyAny>>,
     ) -> Result<Self> {
         let Checked { shape, values } = arrays::read::<i8>(data, "data", "int8", &[2])?;
+        let resolution = numbers::real(resolution, "resolution")?;
         let pose = origin.map(self::origin).transpose()?.unwrap_or_default();
         let geometry = GridGeometry::new(pose, resolution, shape[1], shape[0])?;
         Ok(Self {
@@ -105,11 +134,14 @@ impl OccupancyGrid {
     #[staticmethod]
     #[pyo3(signature = (width, height, resolution, origin = None))]
     fn unknown(
-        width: usize,
-        height: usize,
-        resolution: f64,
+        width: &Bound<'_, PyAny>,
+        height: &Bound<'_, PyAny>,
+        resolution: &Bound<'_, PyAny>,
         origin: Option<&Bound<'_, PyAny>>,
     ) -> Result<Self> {
+        let width = numbers::natural(width, "width")?;
+        let height = numbers::natural(height, "height")?;
+        let resolution = numbers::real(resolution, "resolution")?;
         let pose = origin.map(self::origin).transpose()?.unwrap_or_default();
         Ok(Self {
             inner: RustGrid::unknown(GridGeometry::new(pose, resolution, width, height)?),
@@ -165,7 +197,12 @@ impl OccupancyGrid {
 
     /// The cells within `metres` of an occupied cell (occupied cells included): a bool array
     /// of shape (height, width), what a planner must keep out of.
-    fn inflate<'py>(&self, py: Python<'py>, metres: f64) -> Result<Bound<'py, PyAny>> {
+    fn inflate<'py>(
+        &self,
+        py: Python<'py>,
+        metres: &Bound<'py, PyAny>,
+    ) -> Result<Bound<'py, PyAny>> {
+        let metres = numbers::real(metres, "metres")?;
         if !(metres.is_finite() && metres >= 0.0) {
             return Err(Error::Value(format!(
                 "metres: expected a finite distance >= 0, got {metres}"
@@ -180,9 +217,10 @@ impl OccupancyGrid {
 
     /// The reading of the cells of `mask` (bool, shape (height, width)): blocked if one is
     /// occupied, clear if all are observed free, undecided otherwise.
-    fn read_region(&self, mask: &Bound<'_, PyAny>) -> Result<Reading> {
+    fn read_region(&self, py: Python<'_>, mask: &Bound<'_, PyAny>) -> Result<Reading> {
         let region = region(*self.inner.geometry(), mask, "mask")?;
-        let reading = guarded(|| Ok(region.read(&self.inner, &Thresholds::default())?))?;
+        let grid = &self.inner;
+        let reading = detached(py, move || Ok(region.read(grid, &Thresholds::default())?))?;
         Ok(Reading { inner: reading })
     }
 
@@ -224,15 +262,22 @@ impl OccupancyGrid {
     }
 
     /// The cell (x, y) containing the point, or None outside the grid.
-    fn world_to_cell(&self, x: f64, y: f64) -> Option<(usize, usize)> {
-        self.inner
+    fn world_to_cell(
+        &self,
+        x: &Bound<'_, PyAny>,
+        y: &Bound<'_, PyAny>,
+    ) -> Result<Option<(usize, usize)>> {
+        let (x, y) = (numbers::real(x, "x")?, numbers::real(y, "y")?);
+        Ok(self
+            .inner
             .geometry()
             .world_to_cell(x, y)
-            .map(|c| (c.x, c.y))
+            .map(|c| (c.x, c.y)))
     }
 
     /// The centre (x, y) in metres of cell (x, y).
-    fn cell_center(&self, cell: (usize, usize)) -> Result<(f64, f64)> {
+    fn cell_center(&self, cell: &Bound<'_, PyAny>) -> Result<(f64, f64)> {
+        let cell = self::cell(cell)?;
         let g = self.inner.geometry();
         if cell.0 >= g.width() || cell.1 >= g.height() {
             return Err(Error::Value(format!(
@@ -246,7 +291,8 @@ impl OccupancyGrid {
 
     /// The grey map as PNG, for notebooks.
     fn _repr_png_<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyBytes>> {
-        let bytes = png(&render::grey(&self.inner))?;
+        let grid = &self.inner;
+        let bytes = detached(py, move || png(&render::grey(grid)))?;
         Ok(PyBytes::new(py, &bytes))
     }
 
@@ -270,6 +316,16 @@ impl OccupancyGrid {
             .getattr("from_numpy")?;
         let args = (self.to_numpy(py)?, self.resolution(), self.origin());
         Ok((rebuild, args).into_pyobject(py)?.into_any())
+    }
+
+    /// Grids are immutable: a copy is the grid itself.
+    fn __copy__(slf: Py<Self>) -> Py<Self> {
+        slf
+    }
+
+    /// Grids are immutable: a deep copy is the grid itself.
+    fn __deepcopy__(slf: Py<Self>, _memo: &Bound<'_, PyAny>) -> Py<Self> {
+        slf
     }
 
     fn __repr__(&self) -> String {
@@ -319,6 +375,64 @@ impl Reading {
         self.inner.to_string()
     }
 
+    /// The same verdict on the same counts.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Reading>()
+            .is_ok_and(|other| other.get().inner == self.inner)
+    }
+
+    /// A hash consistent with `==`.
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        self.inner.hash(&mut hasher);
+        hasher.finish()
+    }
+
+    /// Pickling as `Reading._from_pickle(verdict, cells, observed, occupied)`.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyAny>> {
+        let rebuild = py
+            .import("delkit._lib")?
+            .getattr("grid")?
+            .getattr("Reading")?
+            .getattr("_from_pickle")?;
+        let r = &self.inner;
+        let args = (r.verdict.to_string(), r.cells, r.observed, r.occupied);
+        Ok((rebuild, args).into_pyobject(py)?.into_any())
+    }
+
+    /// The inverse of `__reduce__`.
+    #[staticmethod]
+    fn _from_pickle(verdict: &str, cells: usize, observed: usize, occupied: usize) -> Result<Self> {
+        let verdict = [Verdict::Blocked, Verdict::Clear, Verdict::Undecided]
+            .into_iter()
+            .find(|v| v.to_string() == verdict)
+            .ok_or_else(|| {
+                Error::Value(format!(
+                    "verdict: expected blocked, clear or undecided, got {verdict:?}"
+                ))
+            })?;
+        Ok(Reading {
+            inner: RegionReading {
+                verdict,
+                cells,
+                observed,
+                occupied,
+            },
+        })
+    }
+
+    /// Readings are immutable: a copy is the reading itself.
+    fn __copy__(slf: Py<Self>) -> Py<Self> {
+        slf
+    }
+
+    /// Readings are immutable: a deep copy is the reading itself.
+    fn __deepcopy__(slf: Py<Self>, _memo: &Bound<'_, PyAny>) -> Py<Self> {
+        slf
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Reading(verdict={:?}, cells={}, observed={}, occupied={})",
@@ -354,7 +468,8 @@ impl KnowledgeMap {
                 ))
             });
         }
-        if let Ok(index) = source.extract::<usize>() {
+        if source.is_instance_of::<pyo3::types::PyInt>() || source.hasattr("__index__")? {
+            let index = numbers::natural(source, "source")?;
             return self
                 .inner
                 .sources()
@@ -526,9 +641,106 @@ impl KnowledgeMap {
         Ok(Reading { inner: reading })
     }
 
+    /// The same map: equal geometry, thresholds, sources (names and layers, in order) and
+    /// regions (names and cells).
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        let Ok(other) = other.cast::<KnowledgeMap>() else {
+            return false;
+        };
+        let Ok(other) = other.try_borrow() else {
+            // The other map is being changed (by a merge on another thread): not comparable
+            // now, and not the same object as this one, which is borrowed for reading.
+            return false;
+        };
+        let (a, b) = (&self.inner, &other.inner);
+        let thresholds = |k: &RustKnowledgeMap| (k.thresholds().occupied(), k.thresholds().free());
+        let layers = |k: &RustKnowledgeMap| -> Vec<(String, Vec<i8>)> {
+            k.sources()
+                .map(|(id, name)| {
+                    let data = k.layer(id).map(|l| l.data().to_vec()).unwrap_or_default();
+                    (name.to_owned(), data)
+                })
+                .collect()
+        };
+        let regions = |k: &RustKnowledgeMap| -> Vec<(String, Vec<usize>)> {
+            k.regions()
+                .iter()
+                .map(|(name, r)| (name.clone(), r.indices().collect()))
+                .collect()
+        };
+        a.geometry().is_same(b.geometry())
+            && thresholds(a) == thresholds(b)
+            && layers(a) == layers(b)
+            && regions(a) == regions(b)
+    }
+
+    /// Pickling as its geometry (an unknown grid of it), thresholds, sources with their
+    /// layers, and regions with their masks; the fused view and the contradictions follow
+    /// from the layers.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyAny>> {
+        let rebuild = py
+            .import("delkit._lib")?
+            .getattr("grid")?
+            .getattr("KnowledgeMap")?
+            .getattr("_from_pickle")?;
+        let k = &self.inner;
+        let like = OccupancyGrid {
+            inner: RustGrid::unknown(*k.geometry()),
+        };
+        let thresholds = (k.thresholds().occupied(), k.thresholds().free());
+        let mut layers = Vec::new();
+        for (id, name) in k.sources() {
+            let grid = OccupancyGrid {
+                inner: k.layer(id)?.clone(),
+            };
+            layers.push((name.to_owned(), grid));
+        }
+        let regions = PyList::empty(py);
+        for (name, region) in k.regions() {
+            regions.append((name, mask_array(py, region)?))?;
+        }
+        let args = (like, thresholds, layers, regions);
+        Ok((rebuild, args).into_pyobject(py)?.into_any())
+    }
+
+    /// The inverse of `__reduce__`.
+    #[staticmethod]
+    fn _from_pickle(
+        like: &Bound<'_, OccupancyGrid>,
+        thresholds: (f64, f64),
+        layers: Vec<(String, Bound<'_, OccupancyGrid>)>,
+        regions: Vec<(String, Bound<'_, PyAny>)>,
+    ) -> Result<Self> {
+        let thresholds = Thresholds::new(thresholds.0, thresholds.1)?;
+        let mut inner = RustKnowledgeMap::new(*like.get().inner.geometry(), thresholds);
+        for (name, grid) in &layers {
+            let id = inner.add_source(name.as_str());
+            inner.merge(id, &grid.get().inner)?;
+        }
+        for (name, mask) in &regions {
+            let region = region(*inner.geometry(), mask, "mask")?;
+            inner.add_region(name.as_str(), region)?;
+        }
+        Ok(Self { inner })
+    }
+
+    /// A new map with the same sources, layers and regions, changed independently of this one.
+    fn __copy__(&self) -> Self {
+        Self {
+            inner: self.inner.clone(),
+        }
+    }
+
+    /// A new map with the same sources, layers and regions (it holds no Python objects, so a
+    /// deep copy is a copy).
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.__copy__()
+    }
+
     /// The fused view coloured by the source each cell came from, as PNG.
     fn _repr_png_<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyBytes>> {
-        let bytes = png(&render::provenance(&self.inner))?;
+        let knowledge = &self.inner;
+        let bytes = detached(py, move || png(&render::provenance(knowledge)))?;
         Ok(PyBytes::new(py, &bytes))
     }
 

@@ -13,6 +13,7 @@ mod guard;
 mod json;
 mod loader;
 mod mu;
+mod numbers;
 mod plan;
 mod state;
 mod steps;

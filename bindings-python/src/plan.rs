@@ -4,6 +4,7 @@
 use crate::error::{Error, Result};
 use crate::guard::{detached, guarded};
 use crate::loader;
+use crate::numbers;
 use crate::state::State;
 use crate::steps::{self, extract_steps, type_name};
 use crate::table;
@@ -148,6 +149,40 @@ fn plan(
     }
 }
 
+/// The task's ground JSON text, delkit's extension included.
+fn ground_json_text(task: &GroundTask) -> Result<String> {
+    let document = ground_json_value(task)?;
+    serde_json::to_string(&document).map_err(|e| Error::Value(format!("ground JSON: {e}")))
+}
+
+fn ground_json_value(task: &GroundTask) -> Result<serde_json::Value> {
+    let json = del_plan::ground_json::JsonTask {
+        task: task.clone(),
+        facts: Vec::new(),
+        action_types: Vec::new(),
+        info: serde_json::Map::new(),
+    };
+    Ok(del_plan::ground_json::export(&json)?)
+}
+
+/// Whether two tasks are the same: the same object, or tasks whose ground JSON documents are
+/// equal (tasks the format cannot express are equal only to themselves).
+pub(crate) fn same_task(py: Python<'_>, a: &Arc<GroundTask>, b: &Arc<GroundTask>) -> Result<bool> {
+    if Arc::ptr_eq(a, b) {
+        return Ok(true);
+    }
+    if (&a.domain, &a.problem) != (&b.domain, &b.problem) {
+        return Ok(false);
+    }
+    let (a, b) = (a.clone(), b.clone());
+    detached(py, move || {
+        Ok(match (ground_json_value(&a), ground_json_value(&b)) {
+            (Ok(x), Ok(y)) => x == y,
+            _ => false,
+        })
+    })
+}
+
 fn vacuous_list<'py>(py: Python<'py>, steps: &[VacuousStep]) -> PyResult<Bound<'py, PyList>> {
     let list = PyList::empty(py);
     for s in steps {
@@ -276,9 +311,9 @@ impl Task {
         py: Python<'_>,
         strategy: &str,
         lenient: bool,
-        node_limit: Option<i64>,
-        time_limit: Option<f64>,
-        threads: Option<i64>,
+        node_limit: Option<&Bound<'_, PyAny>>,
+        time_limit: Option<&Bound<'_, PyAny>>,
+        threads: Option<&Bound<'_, PyAny>>,
     ) -> Result<Policy> {
         let chosen = Strategy::from_name(strategy).ok_or_else(|| {
             Error::Value(format!(
@@ -287,12 +322,10 @@ impl Task {
         })?;
         let mut config = PlannerConfig::new().with_semantics(semantics(lenient));
         if let Some(n) = node_limit {
-            let n = usize::try_from(n).ok().filter(|&n| n > 0).ok_or_else(|| {
-                Error::Value(format!("node_limit: expected a positive integer, got {n}"))
-            })?;
-            config = config.with_node_limit(n);
+            config = config.with_node_limit(numbers::positive(n, "node_limit")?);
         }
         if let Some(seconds) = time_limit {
+            let seconds = numbers::real(seconds, "time_limit")?;
             let limit = Duration::try_from_secs_f64(seconds).map_err(|_| {
                 Error::Value(format!(
                     "time_limit: expected a non-negative number of seconds, got {seconds}"
@@ -301,10 +334,7 @@ impl Task {
             config = config.with_time_limit(limit);
         }
         if let Some(t) = threads {
-            let t = usize::try_from(t).ok().filter(|&t| t > 0).ok_or_else(|| {
-                Error::Value(format!("threads: expected a positive integer, got {t}"))
-            })?;
-            config = config.with_threads(t);
+            config = config.with_threads(numbers::positive(t, "threads")?);
         }
         let task = self.inner.clone();
         let (policy, stats) = detached(py, move || plan(&task, chosen, config))?;
@@ -315,25 +345,25 @@ impl Task {
         })
     }
 
-    /// Validates a plan by replaying it from the initial state: `plan` is a `Policy`, or a
+    /// Validates a plan by replaying it from the initial state: `actions` is a `Policy`, or a
     /// sequence of steps (`"action"`, `"action:event"` to follow one outcome, or
     /// `(action, event)`). Strict unless `lenient`. Unknown actions or events raise
     /// `UnknownNameError`; an invalid plan is a `Validation` whose `valid` is False.
-    #[pyo3(signature = (plan, lenient = false))]
+    #[pyo3(signature = (actions, lenient = false))]
     fn validate(
         &self,
         py: Python<'_>,
-        plan: &Bound<'_, PyAny>,
+        actions: &Bound<'_, PyAny>,
         lenient: bool,
     ) -> Result<Validation> {
         let task = self.inner.clone();
-        let verdict = if let Ok(policy) = plan.cast::<Policy>() {
+        let verdict = if let Ok(policy) = actions.cast::<Policy>() {
             let policy = policy.get().inner.clone();
             detached(py, move || {
                 Ok(validate_policy(&task, &policy, semantics(lenient))?)
             })?
         } else {
-            let steps = extract_steps(plan)?;
+            let steps = extract_steps(actions)?;
             detached(py, move || {
                 Ok(validate_sequence(&task, &steps, semantics(lenient))?)
             })?
@@ -380,6 +410,70 @@ impl Task {
             .map_err(|e| Error::Value(e.to_string()))?;
         }
         Ok(rows)
+    }
+
+    /// The task as plank's ground JSON text, with delkit's extension (each atom's predicate
+    /// and arguments, the update's semantics) so that `Task.from_ground_json` reads back the
+    /// same task. Action types are not part of a task and are written empty. Raises
+    /// `ValueError` for a formula the format cannot express (distributed knowledge, dynamic
+    /// modalities).
+    fn to_ground_json(&self, py: Python<'_>) -> Result<String> {
+        let task = self.inner.clone();
+        detached(py, move || ground_json_text(&task))
+    }
+
+    /// A task from ground JSON text (`to_ground_json`'s, or plank's export); a document that
+    /// is not one raises `delkit.ParseError` naming the JSON path of the culprit.
+    #[staticmethod]
+    fn from_ground_json(py: Python<'_>, text: String) -> Result<Task> {
+        let task = detached(py, move || {
+            Ok(del_plan::ground_json::import_str(&text)
+                .map_err(|e| Error::parse_whole(format!("ground JSON: {e}"), None))?
+                .task)
+        })?;
+        Ok(Task {
+            inner: Arc::new(task),
+        })
+    }
+
+    /// Pickling through the ground JSON text (`to_ground_json`), which reads back as an equal
+    /// task.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyAny>> {
+        let rebuild = py
+            .import("delkit._lib")?
+            .getattr("Task")?
+            .getattr("from_ground_json")?;
+        let text = self.to_ground_json(py)?;
+        Ok((rebuild, (text,)).into_pyobject(py)?.into_any())
+    }
+
+    /// Tasks are immutable: a copy is the task itself.
+    fn __copy__(slf: Py<Self>) -> Py<Self> {
+        slf
+    }
+
+    /// Tasks are immutable: a deep copy is the task itself.
+    fn __deepcopy__(slf: Py<Self>, _memo: &Bound<'_, PyAny>) -> Py<Self> {
+        slf
+    }
+
+    /// The same task: equal names, atoms, agents, actions (events, preconditions, effects,
+    /// observability), initial state, goal and update semantics, as their ground JSON says.
+    fn __eq__(&self, py: Python<'_>, other: &Bound<'_, PyAny>) -> Result<bool> {
+        match other.cast::<Task>() {
+            Ok(other) => same_task(py, &self.inner, &other.get().inner),
+            Err(_) => Ok(false),
+        }
+    }
+
+    /// A hash consistent with `==`: of the names and the sizes.
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        let t = &*self.inner;
+        (&t.domain, &t.problem, t.vocab.num_atoms(), t.actions.len()).hash(&mut hasher);
+        (t.vocab.num_agents(), t.initial.num_worlds()).hash(&mut hasher);
+        hasher.finish()
     }
 
     fn __repr__(&self) -> String {
@@ -515,6 +609,33 @@ impl Policy {
         Ok(policy)
     }
 
+    /// The same plan: equal nodes, actions, outcomes and branches (the search's counters are
+    /// not compared).
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Policy>()
+            .is_ok_and(|other| other.get().inner == self.inner)
+    }
+
+    /// A hash consistent with `==`.
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        let p = &self.inner;
+        (p.num_nodes(), p.depth(), p.num_leaves(), p.root).hash(&mut hasher);
+        hasher.finish()
+    }
+
+    /// Policies are immutable: a copy is the policy itself.
+    fn __copy__(slf: Py<Self>) -> Py<Self> {
+        slf
+    }
+
+    /// Policies are immutable: a deep copy is the policy itself.
+    fn __deepcopy__(slf: Py<Self>, _memo: &Bound<'_, PyAny>) -> Py<Self> {
+        slf
+    }
+
     /// SVG for notebooks (None when Graphviz's `dot` is not installed).
     fn _repr_svg_(&self, py: Python<'_>) -> Option<String> {
         let dot = self.inner.to_dot();
@@ -569,6 +690,83 @@ impl Validation {
 
     fn __bool__(&self) -> bool {
         self.inner.valid
+    }
+
+    /// The same verdict: validity, reason and the same steps reported.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Validation>()
+            .is_ok_and(|other| other.get().inner == self.inner)
+    }
+
+    /// A hash consistent with `==`.
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        (self.inner.valid, &self.inner.reason).hash(&mut hasher);
+        (self.inner.vacuous.len(), self.inner.false_beliefs.len()).hash(&mut hasher);
+        hasher.finish()
+    }
+
+    /// Pickling as its fields.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyAny>> {
+        let rebuild = py
+            .import("delkit._lib")?
+            .getattr("Validation")?
+            .getattr("_from_pickle")?;
+        let steps = |steps: &[VacuousStep]| -> Vec<(usize, String, String, Vec<String>)> {
+            steps
+                .iter()
+                .map(|s| (s.step, s.action.clone(), s.agent.clone(), s.worlds.clone()))
+                .collect()
+        };
+        let v = &self.inner;
+        let args = (
+            v.valid,
+            v.reason.clone(),
+            steps(&v.vacuous),
+            steps(&v.false_beliefs),
+        );
+        Ok((rebuild, args).into_pyobject(py)?.into_any())
+    }
+
+    /// The inverse of `__reduce__`.
+    #[staticmethod]
+    fn _from_pickle(
+        valid: bool,
+        reason: String,
+        vacuous: Vec<(usize, String, String, Vec<String>)>,
+        false_beliefs: Vec<(usize, String, String, Vec<String>)>,
+    ) -> Self {
+        let steps = |steps: Vec<(usize, String, String, Vec<String>)>| -> Vec<VacuousStep> {
+            steps
+                .into_iter()
+                .map(|(step, action, agent, worlds)| VacuousStep {
+                    step,
+                    action,
+                    agent,
+                    worlds,
+                })
+                .collect()
+        };
+        Validation {
+            inner: Verdict {
+                valid,
+                reason,
+                vacuous: steps(vacuous),
+                false_beliefs: steps(false_beliefs),
+            },
+        }
+    }
+
+    /// Verdicts are immutable: a copy is the verdict itself.
+    fn __copy__(slf: Py<Self>) -> Py<Self> {
+        slf
+    }
+
+    /// Verdicts are immutable: a deep copy is the verdict itself.
+    fn __deepcopy__(slf: Py<Self>, _memo: &Bound<'_, PyAny>) -> Py<Self> {
+        slf
     }
 
     fn __repr__(&self) -> String {

@@ -208,7 +208,12 @@ impl State {
         groups: Vec<Vec<String>>,
     ) -> Result<Bound<'py, PyDict>> {
         let mut table = guarded(|| table::table(&self.task.vocab, family, agents, groups))?;
-        table.push(self.label.clone(), &self.model);
+        let (label, model) = (self.label.clone(), self.model.clone());
+        // The row's knowledge is computed over every world reachable from the designated ones.
+        let table = detached(py, move || {
+            table.push(label, &model);
+            Ok(table)
+        })?;
         let row = table
             .rows()
             .first()
@@ -253,19 +258,108 @@ impl State {
     }
 
     /// Whether every agent's relation is an equivalence (the model is S5).
-    fn is_s5(&self) -> bool {
-        self.model.is_s5()
+    fn is_s5(&self, py: Python<'_>) -> Result<bool> {
+        let model = self.model.clone();
+        detached(py, move || Ok(model.is_s5()))
     }
 
     /// The state in Graphviz DOT.
-    fn to_dot(&self) -> String {
-        self.model.to_dot()
+    fn to_dot(&self, py: Python<'_>) -> Result<String> {
+        let model = self.model.clone();
+        detached(py, move || Ok(model.to_dot()))
     }
 
     /// SVG for notebooks (None when Graphviz's `dot` is not installed).
     fn _repr_svg_(&self, py: Python<'_>) -> Option<String> {
         let dot = self.model.to_dot();
         py.detach(move || crate::display::graphviz_svg(&dot))
+    }
+
+    /// The same state of the same task: equal worlds in the same order (names, valuations),
+    /// relations and designated worlds. The label (how it was reached) is not compared.
+    fn __eq__(&self, py: Python<'_>, other: &Bound<'_, PyAny>) -> Result<bool> {
+        let Ok(other) = other.cast::<State>() else {
+            return Ok(false);
+        };
+        let other = other.get();
+        if Arc::ptr_eq(&self.model, &other.model) {
+            return Ok(true);
+        }
+        Ok(same_model(&self.model, &other.model)
+            && crate::plan::same_task(py, &self.task, &other.task)?)
+    }
+
+    /// A hash consistent with `==`.
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        let m = &*self.model;
+        (m.num_worlds(), m.designated().len(), &self.task.problem).hash(&mut hasher);
+        hasher.finish()
+    }
+
+    /// Pickling as its task (through its ground JSON), its worlds (name and true atoms), each
+    /// agent's edges, its designated worlds and its label.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let this = slf.get();
+        let rebuild = py
+            .import("delkit._lib")?
+            .getattr("State")?
+            .getattr("_from_pickle")?;
+        let m = &*this.model;
+        let worlds: Vec<(String, Vec<usize>)> = m
+            .worlds()
+            .map(|w| {
+                let atoms = m.true_atoms(w).map(|p| p.index()).collect();
+                (m.world_name(w).into_owned(), atoms)
+            })
+            .collect();
+        let edges: Vec<Vec<(usize, usize)>> = this
+            .task
+            .vocab
+            .agents()
+            .map(|a| {
+                m.relation(a)
+                    .edges()
+                    .map(|(u, v)| (u.index(), v.index()))
+                    .collect()
+            })
+            .collect();
+        let designated: Vec<usize> = m.designated().iter().map(|w| w.index()).collect();
+        let task = Py::new(
+            py,
+            crate::plan::Task {
+                inner: this.task.clone(),
+            },
+        )?;
+        let args = (task, worlds, edges, designated, this.label.clone());
+        Ok((rebuild, args).into_pyobject(py)?.into_any())
+    }
+
+    /// The inverse of `__reduce__`: a model rebuilt over the task's vocabulary, refused with
+    /// `ValueError` when the parts do not make one (an atom, agent or world out of range).
+    #[staticmethod]
+    fn _from_pickle(
+        task: &Bound<'_, crate::plan::Task>,
+        worlds: Vec<(String, Vec<usize>)>,
+        edges: Vec<Vec<(usize, usize)>>,
+        designated: Vec<usize>,
+        label: String,
+    ) -> Result<State> {
+        let task = task.get().inner.clone();
+        let model = guarded(|| rebuild_model(&task, &worlds, &edges, &designated))?;
+        Ok(State::new(task, model, label))
+    }
+
+    /// States are immutable: a copy is the state itself.
+    fn __copy__(slf: Py<Self>) -> Py<Self> {
+        slf
+    }
+
+    /// States are immutable: a deep copy is the state itself.
+    fn __deepcopy__(slf: Py<Self>, _memo: &Bound<'_, PyAny>) -> Py<Self> {
+        slf
     }
 
     fn __repr__(&self) -> String {
@@ -280,25 +374,93 @@ impl State {
 
 impl State {
     fn world(&self, world: &Bound<'_, PyAny>) -> Result<del_core::WorldId> {
-        if let Ok(index) = world.extract::<usize>() {
-            if index < self.model.num_worlds() {
-                return Ok(del_core::WorldId::new(index));
-            }
-            return Err(Error::Value(format!(
-                "world {index} out of range (the state has {} worlds)",
-                self.model.num_worlds()
-            )));
-        }
         if let Ok(name) = world.extract::<String>() {
             return self.model.world_by_name(&name).ok_or_else(|| {
                 Error::UnknownName(format!("the state has no world named `{name}`"))
             });
         }
-        Err(Error::Type(format!(
-            "world: expected an index or a name, got {}",
-            steps::type_name(world)
+        let index = crate::numbers::natural(world, "world").map_err(|e| match e {
+            Error::Type(_) => Error::Type(format!(
+                "world: expected an index or a name, got {}",
+                steps::type_name(world)
+            )),
+            other => other,
+        })?;
+        if index < self.model.num_worlds() {
+            return Ok(del_core::WorldId::new(index));
+        }
+        Err(Error::Value(format!(
+            "world {index} out of range (the state has {} worlds)",
+            self.model.num_worlds()
         )))
     }
+}
+
+/// Whether two models are the same world for world: names, valuations, every agent's edges,
+/// designated worlds.
+fn same_model(a: &KripkeModel, b: &KripkeModel) -> bool {
+    let (va, vb) = (a.vocab(), b.vocab());
+    if a.num_worlds() != b.num_worlds()
+        || va.num_agents() != vb.num_agents()
+        || a.designated() != b.designated()
+    {
+        return false;
+    }
+    let worlds_agree = a.worlds().all(|w| {
+        a.world_name(w) == b.world_name(w)
+            && a.true_atoms(w)
+                .map(|p| va.atom_name(p))
+                .eq(b.true_atoms(w).map(|p| vb.atom_name(p)))
+    });
+    worlds_agree
+        && va
+            .agents()
+            .all(|g| a.relation(g).edges().eq(b.relation(g).edges()))
+}
+
+/// A model of `task` from its parts (as `State.__reduce__` writes them).
+fn rebuild_model(
+    task: &GroundTask,
+    worlds: &[(String, Vec<usize>)],
+    edges: &[Vec<(usize, usize)>],
+    designated: &[usize],
+) -> Result<KripkeModel> {
+    let vocab = &task.vocab;
+    let out_of_range = |what: &str, index: usize, count: usize| {
+        Error::Value(format!(
+            "state: {what} {index} out of range (there are {count})"
+        ))
+    };
+    if edges.len() != vocab.num_agents() {
+        return Err(Error::Value(format!(
+            "state: {} relations for {} agents",
+            edges.len(),
+            vocab.num_agents()
+        )));
+    }
+    let mut builder = del_core::ModelBuilder::new(vocab.clone());
+    for (name, atoms) in worlds {
+        if let Some(&p) = atoms.iter().find(|&&p| p >= vocab.num_atoms()) {
+            return Err(out_of_range("atom", p, vocab.num_atoms()));
+        }
+        builder.add_named_world(name, atoms.iter().map(|&p| del_core::AtomId::new(p)));
+    }
+    let world = |w: usize| {
+        (w < worlds.len())
+            .then(|| del_core::WorldId::new(w))
+            .ok_or_else(|| out_of_range("world", w, worlds.len()))
+    };
+    for (agent, pairs) in vocab.agents().zip(edges) {
+        for &(u, v) in pairs {
+            builder.add_edge(agent, world(u)?, world(v)?);
+        }
+    }
+    for &w in designated {
+        builder.designate(world(w)?);
+    }
+    builder
+        .build()
+        .map_err(|e| Error::Value(format!("state: {e}")))
 }
 
 fn not_applicable(action: &str, how: &str) -> Error {

@@ -14,6 +14,7 @@ use del_core::{
 use del_plan::epddl::ground::{ground_with, GroundConfig, Scoping};
 use del_plan::epddl::{load_task, SourceMap};
 use del_plan::ground_json::{export, import, import_str, ImportErrorKind, JsonTask};
+use del_plan::ground_task::GroundTask;
 use del_plan::search::{Outcome, Planner, PlannerConfig, Semantics};
 use serde_json::{json, Value};
 
@@ -90,10 +91,14 @@ fn plank_name(vocab: &Vocabulary, a: AtomId) -> String {
 /// world, so that formulas of either vocabulary can be evaluated at the same worlds.
 fn translate(model: &KripkeModel, target: &Arc<Vocabulary>) -> KripkeModel {
     let source = model.vocab();
+    // By plank name, whether the target's atoms are nullary (plank's file) or structured
+    // (delkit's export, whose extension gives them their arguments back).
+    let by_plank_name: std::collections::HashMap<String, AtomId> =
+        target.atoms().map(|a| (plank_name(target, a), a)).collect();
     let atom = |a: AtomId| {
         let name = plank_name(source, a);
-        target
-            .atom(&name, &[])
+        *by_plank_name
+            .get(&name)
             .unwrap_or_else(|| panic!("atom {name}"))
     };
     let mut b = ModelBuilder::new(target.clone());
@@ -418,4 +423,171 @@ fn import_errors_name_their_json_path() {
     }
     let error = import_str("{\"planning-task-info\": ").unwrap_err();
     assert_eq!(error.kind(), ImportErrorKind::NotJson);
+}
+
+/// The pass-through tasks of the report (both variants and the three open-tunnel problems).
+fn pass_through_tasks() -> Vec<(String, JsonTask)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/pass-through/epddl");
+    let pairs = [
+        ("domain.epddl", "problem.epddl"),
+        ("domain.epddl", "problem-open-t1.epddl"),
+        ("domain.epddl", "problem-open-t2.epddl"),
+        ("domain.epddl", "problem-open-t3.epddl"),
+        ("domain-private.epddl", "problem-private.epddl"),
+    ];
+    pairs
+        .iter()
+        .map(|(d, p)| {
+            let task = del_plan::load(dir.join(d), dir.join(p), &[])
+                .unwrap_or_else(|e| panic!("{p}: {e}"));
+            let json = JsonTask {
+                task,
+                facts: Vec::new(),
+                action_types: Vec::new(),
+                info: serde_json::Map::new(),
+            };
+            (p.to_string(), json)
+        })
+        .collect()
+}
+
+/// Asserts that `back` is `task` read back from its export: the same atom names (predicate
+/// and arguments, in order), agents, actions (in order) with the same events, designated
+/// events, frames, preconditions, effects and observability, the same initial state world
+/// for world (names, valuations, every agent's edges, designated worlds), the same goal and
+/// update semantics. Formulas are compared as written where the format keeps them (every
+/// connective the pass-through tasks use), else by their truth at every initial world.
+fn assert_read_back(task: &GroundTask, back: &GroundTask, what: &str) {
+    let atoms =
+        |v: &Vocabulary| -> Vec<String> { v.atoms().map(|a| v.atom_name(a).to_string()).collect() };
+    assert_eq!(atoms(&task.vocab), atoms(&back.vocab), "{what}: atoms");
+    let agents = |v: &Vocabulary| -> Vec<String> {
+        v.agents().map(|a| v.agent_name(a).to_string()).collect()
+    };
+    assert_eq!(agents(&task.vocab), agents(&back.vocab), "{what}: agents");
+    assert_eq!(
+        (&task.domain, &task.problem),
+        (&back.domain, &back.problem),
+        "{what}: names"
+    );
+    let (m, n) = (&task.initial, &back.initial);
+    assert_eq!(m.num_worlds(), n.num_worlds(), "{what}: worlds");
+    for w in m.worlds() {
+        assert_eq!(m.world_name(w), n.world_name(w), "{what}: world {w}");
+        let atoms = |k: &KripkeModel| -> Vec<String> {
+            k.true_atoms(w)
+                .map(|a| k.vocab().atom_name(a).to_string())
+                .collect()
+        };
+        assert_eq!(atoms(m), atoms(n), "{what}: valuation of world {w}");
+    }
+    for a in task.vocab.agents() {
+        let edges = |k: &KripkeModel| -> Vec<_> { k.relation(a).edges().collect() };
+        assert_eq!(edges(m), edges(n), "{what}: edges of agent {a:?}");
+    }
+    assert_eq!(m.designated(), n.designated(), "{what}: designated worlds");
+    let names = |t: &GroundTask| -> Vec<String> {
+        t.actions.iter().map(|a| a.name().to_string()).collect()
+    };
+    assert_eq!(names(task), names(back), "{what}: actions");
+    for (x, y) in task.actions.iter().zip(&back.actions) {
+        let at = format!("{what}: action {}", x.name());
+        assert_eq!(x.num_events(), y.num_events(), "{at}: events");
+        for e in x.event_ids() {
+            // Names, preconditions and postconditions, exactly.
+            assert_eq!(x.event(e), y.event(e), "{at}: event {}", x.event(e).name());
+        }
+        assert_eq!(x.designated(), y.designated(), "{at}: designated events");
+        assert_eq!(frame_edges(x), frame_edges(y), "{at}: frames");
+        for w in m.worlds() {
+            for agent in 0..task.vocab.num_agents() {
+                assert_eq!(
+                    frame_at(m, w, x, agent),
+                    frame_at(n, w, y, agent),
+                    "{at}: observability of agent {agent} at world {w}"
+                );
+            }
+        }
+    }
+    assert_eq!(task.goal, back.goal, "{what}: goal");
+    assert_eq!(
+        task.update.observability(),
+        back.update.observability(),
+        "{what}: update semantics"
+    );
+}
+
+#[test]
+fn the_pass_through_tasks_read_back_from_their_export_as_the_same_tasks() {
+    for (what, task) in pass_through_tasks() {
+        let document = export(&task).unwrap_or_else(|e| panic!("{what}: {e}"));
+        assert!(
+            document["delkit"]["atoms"].is_array(),
+            "{what}: no extension"
+        );
+        let back = import(&document).unwrap_or_else(|e| panic!("{what}: {e}"));
+        assert_read_back(&task.task, &back.task, &what);
+        // And once more from the text, as a pickle reads it.
+        let text = serde_json::to_string(&document).unwrap();
+        let again = import_str(&text).unwrap();
+        assert_read_back(&task.task, &again.task, &what);
+    }
+}
+
+#[test]
+fn the_corpus_groundings_read_back_from_their_export_with_their_atom_names() {
+    for (file, dir, problem) in exports() {
+        let what = file.file_name().unwrap().to_string_lossy().to_string();
+        let ours = ground_ours(&dir, &problem);
+        let back = import(&export(&ours).unwrap()).unwrap_or_else(|e| panic!("{what}: {e}"));
+        let atoms = |v: &Vocabulary| -> Vec<String> {
+            v.atoms().map(|a| v.atom_name(a).to_string()).collect()
+        };
+        assert_eq!(
+            atoms(&ours.task.vocab),
+            atoms(&back.task.vocab),
+            "{what}: atoms"
+        );
+        assert_eq!(
+            ours.task.initial.num_worlds(),
+            back.task.initial.num_worlds(),
+            "{what}"
+        );
+        assert_same_task(&ours, &back, &what);
+    }
+}
+
+#[test]
+fn the_update_semantics_travels_in_the_extension() {
+    let (what, mut task) = pass_through_tasks().remove(0);
+    task.task.update = task
+        .task
+        .update
+        .with_observability(del_core::ObservabilitySemantics::PerWorld);
+    let document = export(&task).unwrap();
+    assert_eq!(document["delkit"]["observability"], "per-world", "{what}");
+    let back = import(&document).unwrap();
+    assert_read_back(&task.task, &back.task, &what);
+}
+
+#[test]
+fn an_extension_that_disagrees_with_the_language_is_refused() {
+    let (_, task) = pass_through_tasks().remove(0);
+    let mut document = export(&task).unwrap();
+    document["delkit"]["atoms"][0]["predicate"] = json!("elsewhere");
+    let error = import(&document).unwrap_err();
+    assert_eq!(error.kind(), ImportErrorKind::InvalidModel);
+    assert!(error.to_string().contains("language.atoms[0]"), "{error}");
+    let mut document = export(&task).unwrap();
+    document["delkit"]["atoms"].as_array_mut().unwrap().pop();
+    assert_eq!(
+        import(&document).unwrap_err().kind(),
+        ImportErrorKind::InvalidModel
+    );
+    let mut document = export(&task).unwrap();
+    document["delkit"]["observability"] = json!("sometimes");
+    assert_eq!(
+        import(&document).unwrap_err().kind(),
+        ImportErrorKind::UnknownName
+    );
 }

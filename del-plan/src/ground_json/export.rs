@@ -1,6 +1,6 @@
 //! Writing a ground task in plank's ground JSON format.
 
-use del_core::{EventModel, KripkeModel, Observability, Vocabulary};
+use del_core::{EventModel, KripkeModel, Observability, ObservabilitySemantics, Vocabulary};
 use serde_json::{json, Map, Value};
 
 use super::error::{ExportError, ExportErrorKind};
@@ -39,14 +39,47 @@ pub(crate) fn export(task: &JsonTask) -> Result<Value, ExportError> {
             event_model(action, action_type, vocab)?,
         );
     }
-    Ok(json!({
+    let mut document = json!({
         "planning-task-info": info,
         "language": {"atoms": atoms, "agents": agents},
         "facts": facts,
         "initial-state": initial_state(&ground.initial, vocab)?,
         "actions": actions,
         "goal": {"formula": to_json(&ground.goal, vocab, "goal")?},
-    }))
+    });
+    if let Some(extension) = delkit_extension(ground) {
+        document[super::EXTENSION] = extension;
+    }
+    Ok(document)
+}
+
+/// What plank's format cannot say and delkit needs to read the same task back: each atom's
+/// predicate and arguments (plank joins them with `_`, which cannot be split back) and the
+/// update's observability semantics. None when there is nothing to add (every atom nullary,
+/// the default semantics), so that a plank file exported again is the file plank wrote.
+fn delkit_extension(task: &crate::ground_task::GroundTask) -> Option<Value> {
+    let vocab = &*task.vocab;
+    let structured = vocab.atoms().any(|a| !vocab.atom_name(a).args().is_empty());
+    let semantics = task.update.observability();
+    if !structured && semantics == ObservabilitySemantics::default() {
+        return None;
+    }
+    let mut extension = Map::new();
+    if structured {
+        let atoms: Vec<Value> = vocab
+            .atoms()
+            .map(|a| {
+                let name = vocab.atom_name(a);
+                json!({"predicate": name.predicate(), "args": name.args()})
+            })
+            .collect();
+        extension.insert("atoms".to_string(), Value::Array(atoms));
+    }
+    extension.insert(
+        "observability".to_string(),
+        json!(super::semantics_name(semantics)),
+    );
+    Some(Value::Object(extension))
 }
 
 fn initial_state(model: &KripkeModel, vocab: &Vocabulary) -> Result<Value, ExportError> {

@@ -27,7 +27,15 @@ pub(crate) fn import(document: &Value) -> Result<JsonTask, ImportError> {
     let name_of =
         |key: &str| -> Result<String, ImportError> { Ok(info_at.field(key)?.str()?.to_string()) };
     let (domain, problem) = (name_of("domain")?, name_of("problem")?);
-    let (vocab, names) = language(&root.field("language")?)?;
+    let extension = root.optional(super::EXTENSION)?;
+    let structured = match &extension {
+        Some(e) => e
+            .optional("atoms")?
+            .map(|a| structured_atoms(&a))
+            .transpose()?,
+        None => None,
+    };
+    let (vocab, names) = language(&root.field("language")?, structured.as_deref())?;
     let mut facts = Vec::new();
     for (name, at) in root.field("facts")?.strings()? {
         facts.push(atom(&names, name, &at)?);
@@ -40,8 +48,24 @@ pub(crate) fn import(document: &Value) -> Result<JsonTask, ImportError> {
         actions.push(Arc::new(event_model(name, &at, &vocab, &names)?));
     }
     let goal = from_json(&root.field("goal")?.field("formula")?, &names)?;
+    let mut task = GroundTask::new(domain, problem, initial, actions, goal);
+    if let Some(at) = extension
+        .map(|e| e.optional("observability"))
+        .transpose()?
+        .flatten()
+    {
+        let name = at.str()?;
+        let semantics = super::semantics_by_name(name).ok_or_else(|| {
+            unknown(
+                &at,
+                "an observability semantics (at-designated, per-world, plank)",
+                name,
+            )
+        })?;
+        task.update = task.update.with_observability(semantics);
+    }
     Ok(JsonTask {
-        task: GroundTask::new(domain, problem, initial, actions, goal),
+        task,
         facts,
         action_types,
         info,
@@ -78,8 +102,28 @@ fn agent(names: &Names, name: &str, at: &At<'_>) -> Result<AgentId, ImportError>
         .ok_or_else(|| unknown(at, "an agent of the language", name))
 }
 
-/// The vocabulary: every atom nullary, named as plank names it.
-fn language(at: &At<'_>) -> Result<(Arc<Vocabulary>, Names), ImportError> {
+/// The `delkit` extension's atoms: each one's predicate and arguments.
+fn structured_atoms(at: &At<'_>) -> Result<Vec<(String, Vec<String>)>, ImportError> {
+    at.array()?
+        .into_iter()
+        .map(|atom| {
+            let predicate = atom.field("predicate")?.str()?.to_string();
+            let args = atom.field("args")?.strings()?;
+            Ok((
+                predicate,
+                args.into_iter().map(|(a, _)| a.to_string()).collect(),
+            ))
+        })
+        .collect()
+}
+
+/// The vocabulary: every atom named as plank names it (nullary), or by its predicate and
+/// arguments when the `delkit` extension gives them (`structured`, in the order of the
+/// language's atoms; each must join to the plank name it stands beside).
+fn language(
+    at: &At<'_>,
+    structured: Option<&[(String, Vec<String>)]>,
+) -> Result<(Arc<Vocabulary>, Names), ImportError> {
     let mut vocab = Vocabulary::new();
     let mut names = Names {
         atoms: FxHashMap::default(),
@@ -93,7 +137,20 @@ fn language(at: &At<'_>) -> Result<(Arc<Vocabulary>, Names), ImportError> {
             return Err(duplicate(&a, "agent", name));
         }
     }
-    for (name, a) in at.field("atoms")?.strings()? {
+    let atoms = at.field("atoms")?.strings()?;
+    if let Some(structured) = structured {
+        if structured.len() != atoms.len() {
+            return Err(at.error(
+                ImportErrorKind::InvalidModel,
+                format!(
+                    "the delkit extension names {} atoms and the language {}",
+                    structured.len(),
+                    atoms.len()
+                ),
+            ));
+        }
+    }
+    for (k, (name, a)) in atoms.into_iter().enumerate() {
         if matches!(name, "true" | "false") {
             return Err(a.error(
                 ImportErrorKind::InvalidModel,
@@ -103,8 +160,24 @@ fn language(at: &At<'_>) -> Result<(Arc<Vocabulary>, Names), ImportError> {
         if names.atoms.contains_key(name) {
             return Err(duplicate(&a, "atom", name));
         }
+        let (predicate, args): (&str, Vec<&str>) = match structured.map(|s| &s[k]) {
+            Some((predicate, args)) => {
+                let joined = std::iter::once(predicate.as_str())
+                    .chain(args.iter().map(String::as_str))
+                    .collect::<Vec<_>>()
+                    .join("_");
+                if joined != name {
+                    return Err(a.error(
+                        ImportErrorKind::InvalidModel,
+                        format!("the delkit extension names this atom `{joined}`, not `{name}`"),
+                    ));
+                }
+                (predicate, args.iter().map(String::as_str).collect())
+            }
+            None => (name, Vec::new()),
+        };
         let id = vocab
-            .add_atom(name, &[])
+            .add_atom(predicate, &args)
             .map_err(|e| a.error(ImportErrorKind::InvalidModel, e.to_string()))?;
         names.atoms.insert(name.to_string(), id);
     }

@@ -54,6 +54,8 @@
 //! assert_eq!(json["language"]["atoms"][0], "lit_l1");
 //! let back = import(&json).unwrap();
 //! assert_eq!(back.task.actions[0].name(), "on_l1");
+//! // The extension gives the atom back its predicate and argument.
+//! assert_eq!(back.task.vocab.atom_name(del_core::AtomId::new(0)).to_string(), "lit(l1)");
 //! ```
 
 mod error;
@@ -62,7 +64,7 @@ mod formula;
 mod import;
 mod read;
 
-use del_core::AtomId;
+use del_core::{AtomId, ObservabilitySemantics};
 use serde_json::{Map, Value};
 
 pub use error::{ExportError, ExportErrorKind, ImportError, ImportErrorKind};
@@ -73,6 +75,31 @@ use crate::ground_task::GroundTask;
 /// The most relation edges of an initial state [`export`] writes: the format lists every
 /// edge, so a total relation over 20 000 worlds would take gigabytes.
 pub const MAX_EXPORT_EDGES: usize = 1 << 24;
+
+/// The top-level key of the `delkit` extension (see the module's documentation).
+const EXTENSION: &str = "delkit";
+
+/// The extension's name of an observability semantics.
+fn semantics_name(semantics: ObservabilitySemantics) -> &'static str {
+    match semantics {
+        ObservabilitySemantics::AtDesignated => "at-designated",
+        ObservabilitySemantics::PerWorld => "per-world",
+        ObservabilitySemantics::Plank => "plank",
+        // A semantics added to del-core after this was written: the nearest one delkit names.
+        _ => "at-designated",
+    }
+}
+
+/// The observability semantics the extension names `name`.
+fn semantics_by_name(name: &str) -> Option<ObservabilitySemantics> {
+    [
+        ObservabilitySemantics::AtDesignated,
+        ObservabilitySemantics::PerWorld,
+        ObservabilitySemantics::Plank,
+    ]
+    .into_iter()
+    .find(|&s| semantics_name(s) == name)
+}
 
 /// A ground task with what plank's format records besides it.
 #[derive(Clone, Debug)]
