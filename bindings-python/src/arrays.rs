@@ -86,10 +86,18 @@ pub fn read_with<T: Element + Copy, R>(
         .cast::<PyArrayDyn<T>>()
         .map_err(|e| Error::Type(format!("{what}: {e}")))?;
     let readonly = typed.readonly();
-    Ok(match readonly.as_slice() {
-        Ok(slice) => use_values(&shape, slice),
+    // Only a C-contiguous array's memory is in row-major order: `as_slice` also hands out the
+    // memory of a Fortran-ordered array (column-major), which read as row-major would be the
+    // transpose, reshaped.
+    let row_major = if untyped.is_c_contiguous() {
+        readonly.as_slice().ok()
+    } else {
+        None
+    };
+    Ok(match row_major {
+        Some(slice) => use_values(&shape, slice),
         // Strided or Fortran-ordered: ndarray's iteration is in logical (row-major) order.
-        Err(_) => {
+        None => {
             let values: Vec<T> = readonly.as_array().iter().copied().collect();
             use_values(&shape, &values)
         }

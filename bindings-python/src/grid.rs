@@ -514,6 +514,17 @@ impl KnowledgeMap {
     }
 }
 
+/// A name that says something: not empty, not only spaces (it names a layer or a region in
+/// every report and picture).
+fn non_empty(name: &str, what: &str) -> Result<()> {
+    if name.trim().is_empty() {
+        return Err(Error::Value(format!(
+            "name: expected a {what} name, got {name:?}"
+        )));
+    }
+    Ok(())
+}
+
 fn py_error(e: PyErr) -> Error {
     Error::Value(e.to_string())
 }
@@ -531,6 +542,7 @@ impl KnowledgeMap {
 
     /// Adds a source (a robot whose maps this map receives) and returns its index.
     fn add_source(&mut self, name: &str) -> Result<usize> {
+        non_empty(name, "source")?;
         if self.inner.source_id(name).is_some() {
             return Err(Error::Value(format!("source `{name}` already exists")));
         }
@@ -546,6 +558,7 @@ impl KnowledgeMap {
     /// Adds a named region (bool mask, shape (height, width)) whose newly known cells and
     /// contradictions are counted apart; returns its index.
     fn add_region(&mut self, name: &str, mask: &Bound<'_, PyAny>) -> Result<usize> {
+        non_empty(name, "region")?;
         if self.inner.regions().iter().any(|(n, _)| n == name) {
             return Err(Error::Value(format!("region `{name}` already exists")));
         }

@@ -249,3 +249,71 @@ def test_a_caught_panic_prints_nothing():
     for line in lines:
         assert "deliberate panic for the test of the guard" in line and "(at " in line
         assert "lib.rs:" in line
+
+
+def test_numbers_name_their_argument():
+    # Not PyO3's bare OverflowError: the argument, and what it accepts.
+    with pytest.raises(ValueError, match="width: expected an int in 0"):
+        OccupancyGrid.unknown(-1, 2, 0.05)
+    with pytest.raises(ValueError, match="height"):
+        OccupancyGrid.unknown(2, 2**70, 0.05)
+    with pytest.raises(TypeError, match="width: expected an int"):
+        OccupancyGrid.unknown(2.0, 2, 0.05)
+    with pytest.raises(ValueError, match="resolution: expected a number within float range"):
+        OccupancyGrid.unknown(2, 2, 10**400)
+    with pytest.raises(TypeError, match="resolution: expected a number, got str"):
+        OccupancyGrid.unknown(2, 2, "0.05")
+    with pytest.raises(delkit.GridError, match="resolution"):
+        OccupancyGrid.unknown(2, 2, float("nan"))
+    # numpy scalars are numbers.
+    grid = OccupancyGrid.unknown(np.int64(3), np.uint8(2), np.float32(0.5))
+    assert grid.shape == (2, 3) and grid.resolution == 0.5
+    assert grid.cell_center((np.int64(1), 1)) == pytest.approx((0.75, 0.75))
+    with pytest.raises(ValueError, match="cell x"):
+        grid.cell_center((-1, 0))
+    with pytest.raises(ValueError, match="cell: expected \\(x, y\\), got 3 values"):
+        grid.cell_center((1, 1, 1))
+    with pytest.raises(ValueError, match="metres"):
+        grid.inflate(-(10**400))
+    with pytest.raises(TypeError, match="x: expected a number"):
+        grid.world_to_cell("1", 0.0)
+
+
+def test_planning_limits_name_their_argument(task):
+    with pytest.raises(ValueError, match="node_limit: expected a positive integer, got -1"):
+        task.plan(node_limit=-1)
+    with pytest.raises(ValueError, match="node_limit"):
+        task.plan(node_limit=2**80)
+    with pytest.raises(TypeError, match="node_limit"):
+        task.plan(node_limit=1.5)
+    with pytest.raises(ValueError, match="threads"):
+        task.plan(threads=0)
+    with pytest.raises(ValueError, match="time_limit"):
+        task.plan(time_limit=float("nan"))
+    with pytest.raises(ValueError, match="time_limit"):
+        task.plan(time_limit=10**400)
+    with pytest.raises(delkit.PlanningError, match="node limit"):
+        task.plan(node_limit=np.int64(1))
+
+
+def test_world_indices_and_names(task):
+    s = task.initial_state()
+    assert s.true_atoms(np.int64(0)) == s.true_atoms(0) == s.true_atoms(s.world_names[0])
+    with pytest.raises(ValueError, match="world: expected an int in 0"):
+        s.true_atoms(-1)
+    with pytest.raises(ValueError, match="out of range"):
+        s.true_atoms(s.worlds)
+    with pytest.raises(TypeError, match="world: expected an index or a name, got float"):
+        s.true_atoms(0.0)
+
+
+def test_empty_names_are_refused():
+    k = KnowledgeMap(OccupancyGrid.unknown(2, 2, 0.1))
+    for name in ["", "  "]:
+        with pytest.raises(ValueError, match="name: expected a source name"):
+            k.add_source(name)
+        with pytest.raises(ValueError, match="name: expected a region name"):
+            k.add_region(name, np.ones((2, 2), dtype=bool))
+    with pytest.raises(ValueError, match="source: expected an int in 0"):
+        k.layer(-1)
+    assert k.sources == [] and k.regions == []

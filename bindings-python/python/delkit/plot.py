@@ -22,16 +22,38 @@ def _axes(ax: Any) -> Any:
     return ax
 
 
-def _check_world(result: Any, world: int) -> None:
+def _check_grid(grid: Any) -> None:
+    from delkit.grid import OccupancyGrid
+
+    if not isinstance(grid, OccupancyGrid):
+        raise TypeError(f"grid: expected a delkit.grid.OccupancyGrid, got {type(grid).__name__}")
+
+
+def _check_world(result: Any, world: Any) -> int:
+    """The world's index, checked against the result's worlds."""
+    import operator
+
+    from delkit.mu import MuResult
+
+    if not isinstance(result, MuResult):
+        raise TypeError(f"result: expected a delkit.mu.MuResult, got {type(result).__name__}")
+    if isinstance(world, bool):
+        raise TypeError("world: expected an int, got bool")
+    try:
+        index = operator.index(world)
+    except TypeError:
+        raise TypeError(f"world: expected an int, got {type(world).__name__}") from None
     worlds = result.region.shape[0]
-    if not 0 <= world < worlds:
-        raise ValueError(f"world: {world} out of range (the result has {worlds} worlds)")
+    if not 0 <= index < worlds:
+        raise ValueError(f"world: {index} out of range (the result has {worlds} worlds)")
+    return index
 
 
 def plot_grid(grid: Any, *, ax: Any = None) -> Any:
     """The grid as map_server shows it: free white, occupied black, unknown grey."""
     import numpy as np
 
+    _check_grid(grid)
     ax = _axes(ax)
     data = grid.to_numpy().astype(np.float32)
     shade = 1.0 - data / 100.0
@@ -55,7 +77,7 @@ def plot_grid(grid: Any, *, ax: Any = None) -> Any:
 
 def plot_region(result: Any, world: int, *, ax: Any = None) -> Any:
     """The region of ``result`` at ``world``, in cells."""
-    _check_world(result, world)
+    world = _check_world(result, world)
     ax = _axes(ax)
     ax.imshow(result.region[world], cmap="Blues", origin="lower", interpolation="nearest")
     ax.set_title(f"region at world {world}: {int(result.region[world].sum())} cells")
@@ -68,7 +90,7 @@ def plot_stage(result: Any, world: int, *, ax: Any = None) -> Any:
     """The stage (Kleene iteration of entry) of each cell at ``world``; cells without one blank."""
     import numpy as np
 
-    _check_world(result, world)
+    world = _check_world(result, world)
     ax = _axes(ax)
     stage = np.ma.masked_less(result.stage[world], 0)
     image = ax.imshow(stage, cmap="viridis", origin="lower", interpolation="nearest")
@@ -97,6 +119,10 @@ def policy_svg(policy: Any, *, node_width: int = 210, level_height: int = 86) ->
     import json
     from xml.sax.saxutils import escape
 
+    from delkit import Policy
+
+    if not isinstance(policy, Policy):
+        raise TypeError(f"policy: expected a delkit.Policy, got {type(policy).__name__}")
     document = json.loads(policy.to_json())
     document = document.get("policy", document)
     nodes = document["nodes"]
