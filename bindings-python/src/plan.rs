@@ -255,12 +255,14 @@ impl Task {
     }
 
     /// The initial state.
-    fn initial_state(&self) -> State {
+    fn initial_state(slf: &Bound<'_, Self>) -> State {
+        let task = slf.get();
         State::new(
-            self.inner.clone(),
-            self.inner.initial.clone(),
+            task.inner.clone(),
+            task.inner.initial.clone(),
             "initial".to_owned(),
         )
+        .of_task(slf)
     }
 
     /// The state after `steps` (as `validate` takes them) from the initial state: a step
@@ -269,13 +271,13 @@ impl Task {
     /// `lenient`, else `PlanningError` naming the step.
     #[pyo3(signature = (steps, lenient = false))]
     fn state_after(
-        &self,
-        py: Python<'_>,
+        slf: &Bound<'_, Self>,
         steps: &Bound<'_, PyAny>,
         lenient: bool,
     ) -> Result<State> {
+        let (py, this) = (slf.py(), slf.get());
         let steps = extract_steps(steps)?;
-        let task = self.inner.clone();
+        let task = this.inner.clone();
         let (model, label) = detached(py, move || {
             let mut model = task.initial.clone();
             let mut label = "initial".to_owned();
@@ -295,7 +297,7 @@ impl Task {
             }
             Ok((model, label))
         })?;
-        Ok(State::new(self.inner.clone(), model, label))
+        Ok(State::new(this.inner.clone(), model, label).of_task(slf))
     }
 
     /// Plans for the goal. `strategy` is `aostar` (a conditional policy), `bfs`, `astar` or

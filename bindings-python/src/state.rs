@@ -3,11 +3,13 @@
 
 use crate::error::{Error, Result};
 use crate::guard::{detached, guarded};
+use crate::plan::Task;
 use crate::steps;
 use crate::table;
 use del_core::{KripkeModel, WorldSet};
 use del_plan::ground_task::GroundTask;
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList};
 use std::sync::Arc;
 
@@ -16,21 +18,56 @@ use std::sync::Arc;
 /// States are immutable; `apply` returns new ones. A state belongs to the task it came
 /// from, whose atoms, agents and actions its methods name.
 #[pyclass(module = "delkit", frozen)]
-#[derive(Debug)]
 pub struct State {
     pub(crate) task: Arc<GroundTask>,
+    /// The Python `Task` of `task`, made on first use when the state was not made by one.
+    /// Every state derived from this one shares it, so that pickling many states of one task
+    /// writes the task once (pickle keeps one copy of an object it meets twice), and their
+    /// copies share one task again.
+    task_object: PyOnceLock<Py<Task>>,
     pub(crate) model: Arc<KripkeModel>,
     /// What led here: `initial`, an action, `action → event`.
     pub(crate) label: String,
+}
+
+impl std::fmt::Debug for State {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("State")
+            .field("problem", &self.task.problem)
+            .field("model", &self.model)
+            .field("label", &self.label)
+            .finish_non_exhaustive()
+    }
 }
 
 impl State {
     pub(crate) fn new(task: Arc<GroundTask>, model: KripkeModel, label: String) -> Self {
         Self {
             task,
+            task_object: PyOnceLock::new(),
             model: Arc::new(model),
             label,
         }
+    }
+
+    /// This state, as one of the Python task `task` (whose task it must be).
+    pub(crate) fn of_task(self, task: &Bound<'_, Task>) -> Self {
+        debug_assert!(Arc::ptr_eq(&task.get().inner, &self.task));
+        let _ = self.task_object.set(task.py(), task.clone().unbind());
+        self
+    }
+
+    /// The Python task of this state.
+    fn task_object<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, Task>> {
+        let task = self.task_object.get_or_try_init(py, || {
+            Py::new(
+                py,
+                Task {
+                    inner: self.task.clone(),
+                },
+            )
+        })?;
+        Ok(task.bind(py).clone())
     }
 
     fn formula(&self, text: &str) -> Result<del_core::Formula> {
@@ -88,6 +125,13 @@ impl State {
     #[getter]
     fn designated_worlds(&self) -> Vec<String> {
         self.names(self.model.designated())
+    }
+
+    /// The task this state belongs to (the same object for every state reached from one
+    /// task's `initial_state`).
+    #[getter]
+    fn task<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, Task>> {
+        self.task_object(py)
     }
 
     /// What led to this state: `initial`, an action, or `action → event`.
@@ -174,9 +218,10 @@ impl State {
                 .collect())
         })?;
         let branches = states.len() > 1 || outcome.is_some();
+        let task_object = self.task_object(py)?;
         let mut made: Vec<State> = states
             .into_iter()
-            .map(|(label, model)| State::new(self.task.clone(), model, label))
+            .map(|(label, model)| State::new(self.task.clone(), model, label).of_task(&task_object))
             .collect();
         let result = if branches && outcome.is_none() {
             PyList::new(py, made)
@@ -327,13 +372,13 @@ impl State {
             })
             .collect();
         let designated: Vec<usize> = m.designated().iter().map(|w| w.index()).collect();
-        let task = Py::new(
-            py,
-            crate::plan::Task {
-                inner: this.task.clone(),
-            },
-        )?;
-        let args = (task, worlds, edges, designated, this.label.clone());
+        let args = (
+            this.task_object(py)?,
+            worlds,
+            edges,
+            designated,
+            this.label.clone(),
+        );
         Ok((rebuild, args).into_pyobject(py)?.into_any())
     }
 
@@ -341,15 +386,15 @@ impl State {
     /// `ValueError` when the parts do not make one (an atom, agent or world out of range).
     #[staticmethod]
     fn _from_pickle(
-        task: &Bound<'_, crate::plan::Task>,
+        task: &Bound<'_, Task>,
         worlds: Vec<(String, Vec<usize>)>,
         edges: Vec<Vec<(usize, usize)>>,
         designated: Vec<usize>,
         label: String,
     ) -> Result<State> {
-        let task = task.get().inner.clone();
-        let model = guarded(|| rebuild_model(&task, &worlds, &edges, &designated))?;
-        Ok(State::new(task, model, label))
+        let inner = task.get().inner.clone();
+        let model = guarded(|| rebuild_model(&inner, &worlds, &edges, &designated))?;
+        Ok(State::new(inner, model, label).of_task(task))
     }
 
     /// States are immutable: a copy is the state itself.

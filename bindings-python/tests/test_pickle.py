@@ -203,3 +203,19 @@ def test_tasks_travel_to_worker_processes(task, private_task):
     context = multiprocessing.get_context("spawn")
     with context.Pool(2) as pool:
         assert pool.map(plan_nodes, [task, task]) == [9, 9]
+
+
+def test_states_of_one_task_pickle_it_once(task):
+    states = [
+        task.initial_state(),
+        *task.initial_state().apply("survey_east_t3"),
+        task.state_after(["survey_east_t3:e-shut", "share-shut_east_carrier_t3"]),
+    ]
+    assert len(states) == 4 and all(s.task is task for s in states)
+    data = pickle.dumps(states)
+    assert data.count(b"planning-task-info") == 1
+    back = pickle.loads(data)
+    assert back == states
+    assert all(s.task is back[0].task for s in back) and back[0].task == task
+    # A state of the copy's task applies the copy's actions.
+    assert back[0].apply("survey_east_t3", "e-shut") == states[0].apply("survey_east_t3", "e-shut")

@@ -200,3 +200,46 @@ def test_the_checker_sees_a_wrong_stub():
         assert_same_parameters(
             "load", stub_parameters(renamed.body[0]), runtime_parameters(delkit.load)
         )
+
+
+def test_the_issue_signatures():
+    """The names and parameters the issue fixes, read from the module as a user calls them."""
+
+    def names(f):
+        return [
+            (p.name, p.kind.name, None if p.default is inspect.Parameter.empty else p.default)
+            for p in inspect.signature(f).parameters.values()
+            if p.name != "self"
+        ]
+
+    kw, pos = "KEYWORD_ONLY", "POSITIONAL_OR_KEYWORD"
+    assert [n for n, _, _ in names(delkit.load)] == ["domain", "problem", "libraries"]
+    assert names(delkit.Task.plan)[:4] == [
+        ("strategy", pos, "aostar"),
+        ("lenient", pos, False),
+        ("node_limit", pos, None),
+        ("time_limit", pos, None),
+    ]
+    assert names(delkit.Task.validate) == [("actions", pos, None), ("lenient", pos, False)]
+    assert [n for n, _, _ in names(delkit.Task.trace)][:3] == ["steps", "family", "groups"]
+    assert names(delkit.State.holds) == [("formula", pos, None), ("lenient", pos, False)]
+    assert names(delkit.State.apply)[:2] == [("action", pos, None), ("outcome", pos, None)]
+    assert [n for n, _, _ in names(delkit.State.knowledge_table)] == ["family", "agents", "groups"]
+    for evaluate in [delkit.mu.evaluate, delkit.mu.evaluate_reference]:
+        assert names(evaluate) == [
+            ("formula", pos, None),
+            ("atoms", pos, None),
+            ("state", kw, None),
+            ("epistemic", kw, None),
+            ("connectivity", kw, 4),
+        ]
+    assert [n for n, _, _ in names(delkit.grid.OccupancyGrid.from_numpy)] == [
+        "data",
+        "resolution",
+        "origin",
+    ]
+    from delkit import plot
+
+    assert names(plot.plot_grid) == [("grid", pos, None), ("ax", kw, None)]
+    assert [n for n, _, _ in names(plot.plot_region)][:2] == ["result", "world"]
+    assert [n for n, _, _ in names(plot.plot_stage)][:2] == ["result", "world"]
