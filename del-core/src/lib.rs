@@ -87,7 +87,7 @@ pub use frames::{EmptyRelation, FrameProperties, Guard, VacuousKnowledge};
 pub use ids::{AgentId, AtomId, EventId, FrameId, WorldId};
 pub use model::{KripkeModel, ModelBuilder, Relation, Valuations};
 pub use packed::{
-    PackedAction, PackedCache, PackedRef, PackedState, PackedUpdate, PreparedPacked,
+    PackedAction, PackedCache, PackedRef, PackedState, PackedUpdate, PreparedPacked, RenameCache,
     PACKED_MAX_WORLDS,
 };
 pub use sets::{DenseId, EventSet, IdSet, WorldSet};

@@ -22,10 +22,12 @@
 mod action;
 mod contraction;
 mod program;
+mod rename;
 mod state;
 mod update;
 
 pub use action::PackedAction;
+pub use rename::RenameCache;
 pub use state::{PackedRef, PackedState, PreparedPacked};
 pub use update::{PackedCache, PackedUpdate};
 

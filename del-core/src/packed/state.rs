@@ -64,11 +64,11 @@ impl<'a> PackedRef<'a> {
         (self.words[0] & 0xff) as usize
     }
 
-    fn stride(self) -> usize {
+    pub(super) fn stride(self) -> usize {
         (self.words[0] >> 8 & 0xff_ffff) as usize
     }
 
-    fn num_agents(self) -> usize {
+    pub(super) fn num_agents(self) -> usize {
         (self.words[0] >> 32) as usize
     }
 
@@ -78,12 +78,12 @@ impl<'a> PackedRef<'a> {
         self.words[1]
     }
 
-    fn valuations(self) -> &'a [u64] {
+    pub(super) fn valuations(self) -> &'a [u64] {
         &self.words[HEADER..HEADER + self.num_worlds() * self.stride()]
     }
 
     /// `successors[a * num_worlds + w]`, the layout of the word index.
-    fn successors(self) -> &'a [u64] {
+    pub(super) fn successors(self) -> &'a [u64] {
         &self.words[HEADER + self.num_worlds() * self.stride()..]
     }
 

@@ -3,7 +3,7 @@
 
 use super::invariants::Invariants;
 use super::progress::{ProgressSnapshot, SearchProgress};
-use super::symmetry::{Relabelling, Symmetry};
+use super::symmetry::{Relabelling, Scratch, Symmetry, View};
 use super::table::{canonical_form, model_bytes, CanonicalForm, StateTable, StoredRef};
 use super::{PlannerConfig, SearchError, Semantics, Stats, StopReason};
 use crate::ground_task::GroundTask;
@@ -244,6 +244,8 @@ pub(super) struct Expansion {
     /// first `checked` results (counted only near a node limit).
     fresh: Vec<usize>,
     checked: usize,
+    /// The buffers of symmetry reduction (kept across expansions).
+    scratch: Scratch,
 }
 
 impl Expansion {
@@ -293,20 +295,20 @@ impl Expansion {
         }
     }
 
-    fn push_packed(&mut self, packed: PackedRef<'_>, reduce: Option<Reduce<'_>>) -> usize {
-        if let Some(reduce) = reduce {
-            let model = packed
-                .to_model(reduce.vocab)
-                .expect("packed results are over the task's vocabulary");
-            if let Some(relabelling) = reduce.symmetry.representative(&model) {
-                let moved = reduce.symmetry.apply(&model, &relabelling);
-                return self.push_canonical(&moved, reduce.keep, Some(relabelling));
-            }
-        }
+    /// Pushes a packed result, or with symmetry reduction the packed canonical form of its
+    /// representative (renamed on words: a packed state's image needs no model).
+    fn push_packed(&mut self, packed: PackedRef<'_>, reduce: Option<&Symmetry>) -> usize {
         let start = self.words.len();
-        self.words.extend_from_slice(packed.words());
+        let relabelling = reduce.and_then(|symmetry| {
+            let relabelling = symmetry.representative(View::Packed(packed), &mut self.scratch)?;
+            symmetry.apply_packed(packed, &relabelling, &mut self.scratch, &mut self.words);
+            Some(relabelling)
+        });
+        if relabelling.is_none() {
+            self.words.extend_from_slice(packed.words());
+        }
         self.results.push(Ok((start, self.words.len())));
-        self.relabellings.push(None);
+        self.relabellings.push(relabelling);
         self.results.len() - 1
     }
 
@@ -314,11 +316,13 @@ impl Expansion {
         &mut self,
         model: &KripkeModel,
         keep: &DistributedGroups,
-        reduce: Option<Reduce<'_>>,
+        reduce: Option<&Symmetry>,
     ) -> usize {
-        if let Some(reduce) = reduce {
-            if let Some(relabelling) = reduce.symmetry.representative(model) {
-                let moved = reduce.symmetry.apply(model, &relabelling);
+        if let Some(symmetry) = reduce {
+            if let Some(relabelling) =
+                symmetry.representative(View::Model(model), &mut self.scratch)
+            {
+                let moved = symmetry.apply(model, &relabelling);
                 return self.push_canonical(&moved, keep, Some(relabelling));
             }
         }
@@ -347,14 +351,6 @@ impl Expansion {
         self.relabellings.push(relabelling);
         self.results.len() - 1
     }
-}
-
-/// What symmetry reduction needs to map a result to its representative.
-#[derive(Copy, Clone)]
-struct Reduce<'a> {
-    symmetry: &'a Symmetry,
-    vocab: &'a Arc<del_core::Vocabulary>,
-    keep: &'a DistributedGroups,
 }
 
 /// Which limits [`StateSpace::compute`] checks as it builds successors.
@@ -395,6 +391,15 @@ impl At<'_> {
         match self {
             At::Packed(prepared) => prepared.model(),
             At::Model(prepared) => prepared.model(),
+        }
+    }
+
+    /// The state as the signatures read it: its packed words where it has them (no model
+    /// built).
+    fn view(&self) -> View<'_> {
+        match self {
+            At::Packed(prepared) => View::Packed(prepared.state()),
+            At::Model(prepared) => View::Model(prepared.model()),
         }
     }
 
@@ -546,10 +551,9 @@ impl<'t> StateSpace<'t> {
     /// symmetry reduction, the state stored is the representative of `model`'s orbit, and
     /// [`relabelling`](Self::relabelling) of a new state says how it was made.
     pub fn intern(&mut self, model: &KripkeModel) -> (usize, bool) {
-        let relabelling = self
-            .symmetry
-            .as_ref()
-            .and_then(|symmetry| symmetry.representative(model));
+        let relabelling = self.symmetry.as_ref().and_then(|symmetry| {
+            symmetry.representative(View::Model(model), &mut self.expansion.scratch)
+        });
         let interned = match (&self.symmetry, &relabelling) {
             (Some(symmetry), Some(r)) => self.table.intern_model(&symmetry.apply(model, r)),
             _ => self.table.intern_model(model),
@@ -728,7 +732,9 @@ impl<'t> StateSpace<'t> {
         // strict reading of a precondition is its plain reading.
         let check_strictly = self.config.semantics() == Semantics::Strict && !at.all_reflexive();
         let symmetric = match &self.symmetry {
-            Some(symmetry) => symmetry.symmetric_actions(at.model(), self.actions.len()),
+            Some(symmetry) => {
+                symmetry.symmetric_actions(at.view(), self.actions.len(), &mut out.scratch)
+            }
             None => Vec::new(),
         };
         for action in actions {
@@ -804,11 +810,7 @@ impl<'t> StateSpace<'t> {
             return Ok(());
         }
         let config = self.task.update;
-        let reduce = self.symmetry.as_ref().map(|symmetry| Reduce {
-            symmetry,
-            vocab: &self.task.vocab,
-            keep: self.table.keeps(),
-        });
+        let reduce = self.symmetry.as_ref();
         let done = match at {
             At::Packed(prepared) => prepared.packed_update(compiled, config, split, cache)?,
             At::Model(prepared) => prepared.packed_update(compiled, config, split, cache)?,

@@ -20,15 +20,18 @@
 //! - the goal's image is the goal (up to the order of conjuncts and disjuncts);
 //! - every action's image is an action of the task (the same events, preconditions,
 //!   postconditions, frames, designated events and observability, up to that order);
-//! - the initial state's image is the initial state (equal canonical forms, so bisimilar).
+//! - the initial state's image is the initial state (its canonical form is fixed, so the
+//!   image is bisimilar).
 //!
 //! Then for every automorphism g and state s, the task from g·s is the image of the task
 //! from s, and a plan from s maps to a plan from g·s action by action.
 
+use super::fixed::Stabiliser;
 use super::points::Points;
 use super::rename::{action_key, normal};
+use super::signature::View;
 use crate::ground_task::GroundTask;
-use del_core::{DistributedGroups, KripkeModel};
+use del_core::{DistributedGroups, RenameCache};
 use rustc_hash::FxHashMap;
 
 /// The verified symmetric structure of a task.
@@ -88,12 +91,11 @@ impl<'t> Checker<'t> {
             }
             actions.push(u32::try_from(j).ok()?);
         }
-        let moved: KripkeModel = self
-            .task
-            .initial
-            .renamed(&renaming.atoms, &renaming.agents)
-            .ok()?;
-        (moved.canonical_preserving(self.keep) == self.initial).then_some(actions)
+        // The renaming maps the initial state to a bisimilar one exactly when it fixes its
+        // canonical form.
+        Stabiliser::new(View::Model(self.initial.model()), self.keep)
+            .fixes(&renaming, &mut RenameCache::new())
+            .then_some(actions)
     }
 
     /// The actions by their structural keys.

@@ -26,16 +26,22 @@
 //! two representatives (a duplicate missed, never a wrong merge: every renaming applied is
 //! an automorphism).
 
+mod fixed;
 mod group;
 mod points;
 mod rename;
+mod signature;
 
 use crate::ground_task::GroundTask;
-use del_core::{DistributedGroups, KripkeModel};
+use del_core::{DistributedGroups, KripkeModel, PackedRef, RenameCache};
 use group::{swap, Checker, Group};
 use points::Points;
 use rename::Renaming;
+use rustc_hash::FxHashMap;
+use signature::{mix, spread, unit_signature, Colours, SignatureScratch};
 use std::sync::Arc;
+
+pub(crate) use signature::View;
 
 /// The permutation of a task's points that mapped a state to its representative (opaque;
 /// composed along a plan to map its actions back).
@@ -53,20 +59,30 @@ impl Relabelling {
 pub struct Symmetry {
     points: Points,
     group: Group,
-    /// Each point's colour for the signatures: its block and position in its unit, or its
-    /// own number for a point no symmetry moves.
-    colour: Vec<u64>,
-    /// Each atom's initial colour: its predicate and its arguments' colours.
-    atom_colour: Vec<u64>,
-    /// Each agent's colour.
-    agent_colour: Vec<u64>,
+    /// What the signatures are made from.
+    colours: Colours,
     /// For each block and each pair of its units (i < j, in `pair_index` order), the image
     /// of every action under the swap of the two units.
     swaps: Vec<Vec<Vec<u32>>>,
+    /// The same swaps as renamings of atoms and agents.
+    swap_renamings: Vec<Vec<Renaming>>,
     /// The structural key of every action, for mapping actions by a relabelling.
-    checker_keys: rustc_hash::FxHashMap<String, usize>,
+    checker_keys: FxHashMap<String, usize>,
     keep: DistributedGroups,
 }
+
+/// The buffers of symmetry reduction, one per thread that computes successors: the
+/// signatures' buffers, a packed renaming's, and the renamings of the relabellings met so
+/// far (a search meets few distinct ones, and building one looks every atom up).
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    signature: SignatureScratch,
+    rename: RenameCache,
+    renamings: FxHashMap<Relabelling, Arc<Renaming>>,
+}
+
+/// How many renamings a [`Scratch`] keeps before it starts afresh.
+const RENAMINGS_KEPT: usize = 4096;
 
 impl Symmetry {
     /// The symmetries of `task` whose states are contracted keeping `keep`, or `None` when
@@ -87,16 +103,26 @@ impl Symmetry {
                 }
             }
         }
-        let atom_colour = points
+        let atom = points
             .atoms
             .iter()
             .map(|(predicate, args)| {
-                args.iter()
-                    .fold(mix(3, *predicate as u64), |h, &x| mix(h, colour[x]))
+                spread(
+                    args.iter()
+                        .fold(mix(3, *predicate as u64), |h, &x| mix(h, colour[x])),
+                )
             })
             .collect();
-        let agent_colour = points.of_agent.iter().map(|&p| colour[p]).collect();
+        let agent = points.of_agent.iter().map(|&p| colour[p]).collect();
+        let colours = Colours {
+            point: colour,
+            atom,
+            agent,
+            agent_of: points.agent.clone(),
+            atom_args: points.atoms.clone(),
+        };
         let mut swaps = Vec::new();
+        let mut swap_renamings = Vec::new();
         for block in &group.blocks {
             let stars: Vec<Vec<u32>> = block[1..]
                 .iter()
@@ -107,21 +133,27 @@ impl Symmetry {
                 })
                 .collect();
             let mut pairs = Vec::new();
+            let mut renamings = Vec::new();
             for i in 0..block.len() {
                 for j in i + 1..block.len() {
                     pairs.push(pair_swap(&stars, i, j));
+                    renamings.push(
+                        points
+                            .renaming(&swap(points.len, &block[i], &block[j]))
+                            .expect("a swap within a block is verified"),
+                    );
                 }
             }
             swaps.push(pairs);
+            swap_renamings.push(renamings);
         }
         let checker_keys = checker.into_keys();
         Some(Self {
             points,
             group,
-            colour,
-            atom_colour,
-            agent_colour,
+            colours,
             swaps,
+            swap_renamings,
             checker_keys,
             keep: keep.clone(),
         })
@@ -134,23 +166,34 @@ impl Symmetry {
         &self.group.blocks
     }
 
-    /// The renaming that maps `model` to its representative, or `None` if `model` is its
+    /// The renaming that maps `state` to its representative, or `None` if `state` is its
     /// own representative.
-    pub(crate) fn representative(&self, model: &KripkeModel) -> Option<Relabelling> {
-        let signature = self.signatures(model);
-        let mut image: Vec<u32> = (0..self.points.len as u32).collect();
+    pub(crate) fn representative(
+        &self,
+        state: View<'_>,
+        scratch: &mut Scratch,
+    ) -> Option<Relabelling> {
+        self.colours.signatures(state, &mut scratch.signature);
+        let signature = &scratch.signature.point;
+        let mut image: Option<Vec<u32>> = None;
+        let mut order: Vec<(u64, usize)> = Vec::new();
         for block in &self.group.blocks {
-            let mut order: Vec<usize> = (0..block.len()).collect();
-            order.sort_by_key(|&u| (unit_signature(&block[u], &signature), u));
+            order.clear();
+            order.extend((0..block.len()).map(|u| (unit_signature(&block[u], signature), u)));
+            order.sort_unstable();
+            if order.iter().enumerate().all(|(slot, &(_, u))| slot == u) {
+                continue;
+            }
+            let image =
+                image.get_or_insert_with(|| (0..self.points.len as u32).collect::<Vec<u32>>());
             // The unit of rank k goes to slot k.
-            for (slot, &u) in order.iter().enumerate() {
+            for (slot, &(_, u)) in order.iter().enumerate() {
                 for (&from, &to) in block[u].iter().zip(&block[slot]) {
                     image[from] = to as u32;
                 }
             }
         }
-        let identity = image.iter().enumerate().all(|(i, &x)| x as usize == i);
-        (!identity).then(|| Relabelling(image.into()))
+        image.map(|image| Relabelling(image.into()))
     }
 
     /// `model` renamed by `relabelling`.
@@ -161,6 +204,32 @@ impl Symmetry {
             .expect("a relabelling renames within the vocabulary")
     }
 
+    /// Appends to `out` the packed canonical form of `state` renamed by `relabelling`.
+    pub(crate) fn apply_packed(
+        &self,
+        state: PackedRef<'_>,
+        relabelling: &Relabelling,
+        scratch: &mut Scratch,
+        out: &mut Vec<u64>,
+    ) {
+        if scratch.renamings.len() >= RENAMINGS_KEPT {
+            scratch.renamings.clear();
+        }
+        let renaming = scratch
+            .renamings
+            .entry(relabelling.clone())
+            .or_insert_with(|| Arc::new(self.renaming(relabelling)));
+        state
+            .renamed_into(
+                &renaming.atoms,
+                &renaming.agents,
+                &self.keep,
+                &mut scratch.rename,
+                out,
+            )
+            .expect("a relabelling renames within the vocabulary");
+    }
+
     fn renaming(&self, relabelling: &Relabelling) -> Renaming {
         let image: Vec<usize> = (0..self.points.len).map(|p| relabelling.image(p)).collect();
         self.points
@@ -168,47 +237,59 @@ impl Symmetry {
             .expect("a relabelling is a product of verified swaps")
     }
 
-    /// The actions a search may skip at `model` (a stored representative): every action
-    /// that is the image of an earlier one under a swap of two units that fixes `model`
+    /// The actions a search may skip at `state` (a stored representative): every action
+    /// that is the image of an earlier one under a permutation of units that fixes `state`
     /// (their successors are images of one another, so equal after contraction and
-    /// relabelling). The swaps tried are those of units with equal signatures, adjacent in
-    /// signature order; each is checked exactly (equal canonical forms).
-    pub(crate) fn symmetric_actions(&self, model: &KripkeModel, num_actions: usize) -> Vec<bool> {
-        let signature = self.signatures(model);
+    /// relabelling).
+    ///
+    /// The permutations tried are those of units with equal signatures (only they can fix
+    /// the state), each checked exactly (see [`fixed`]). For a run of k ≥ 3 tied units, the
+    /// swap of the first two and the cycle through all of them are tried first: they
+    /// generate every permutation of the run, so when both fix the state, so does every swap
+    /// of two of its units, at the cost of two checks instead of k − 1. Otherwise the swaps
+    /// of neighbours in the run are checked one by one.
+    pub(crate) fn symmetric_actions(
+        &self,
+        state: View<'_>,
+        num_actions: usize,
+        scratch: &mut Scratch,
+    ) -> Vec<bool> {
+        self.colours.signatures(state, &mut scratch.signature);
         let mut orbit = UnionFind::new(num_actions);
         let mut any = false;
-        let mut canonical = None;
+        let mut stabiliser = fixed::Stabiliser::new(state, &self.keep);
+        let mut order: Vec<(u64, usize)> = Vec::new();
         for (b, block) in self.group.blocks.iter().enumerate() {
-            let mut order: Vec<(u64, usize)> = (0..block.len())
-                .map(|u| (unit_signature(&block[u], &signature), u))
-                .collect();
+            let signature = &scratch.signature.point;
+            order.clear();
+            order.extend((0..block.len()).map(|u| (unit_signature(&block[u], signature), u)));
             order.sort_unstable();
-            for pair in order.windows(2) {
-                let ((s, u), (t, v)) = (pair[0], pair[1]);
-                if s != t {
+            for run in order.chunk_by(|x, y| x.0 == y.0) {
+                if run.len() < 2 {
                     continue;
                 }
-                let (i, j) = (u.min(v), u.max(v));
-                let image = swap(self.points.len, &block[i], &block[j]);
-                let renaming = self
-                    .points
-                    .renaming(&image)
-                    .expect("a swap within a block is verified");
-                let fixed = fixed_by(model, &renaming).unwrap_or_else(|| {
-                    let moved = model
-                        .renamed(&renaming.atoms, &renaming.agents)
-                        .expect("a swap renames within the vocabulary");
-                    let here =
-                        canonical.get_or_insert_with(|| model.canonical_preserving(&self.keep));
-                    moved.canonical_preserving(&self.keep) == *here
-                });
-                if !fixed {
-                    continue;
-                }
-                let actions = &self.swaps[b][pair_index(block.len(), i, j)];
-                for (a, &image) in actions.iter().enumerate() {
-                    orbit.union(a, image as usize);
-                    any = true;
+                let units: Vec<usize> = run.iter().map(|&(_, u)| u).collect();
+                let pair = |i: usize| {
+                    let (u, v) = (units[i], units[i + 1]);
+                    pair_index(block.len(), u.min(v), u.max(v))
+                };
+                let first = stabiliser.fixes(&self.swap_renamings[b][pair(0)], &mut scratch.rename);
+                let whole_run = first
+                    && units.len() > 2
+                    && stabiliser.fixes(&self.cycle_renaming(block, &units), &mut scratch.rename);
+                for i in 0..units.len() - 1 {
+                    let fixed = if i == 0 || whole_run {
+                        first
+                    } else {
+                        stabiliser.fixes(&self.swap_renamings[b][pair(i)], &mut scratch.rename)
+                    };
+                    if !fixed {
+                        continue;
+                    }
+                    for (a, &image) in self.swaps[b][pair(i)].iter().enumerate() {
+                        orbit.union(a, image as usize);
+                        any = true;
+                    }
                 }
             }
         }
@@ -216,6 +297,21 @@ impl Symmetry {
             return vec![false; num_actions];
         }
         (0..num_actions).map(|a| orbit.find(a) != a).collect()
+    }
+
+    /// The renaming of the cycle that maps unit `units[k]` of `block` to `units[k + 1]`,
+    /// the last to the first.
+    fn cycle_renaming(&self, block: &[Vec<usize>], units: &[usize]) -> Renaming {
+        let mut image: Vec<usize> = (0..self.points.len).collect();
+        for (k, &u) in units.iter().enumerate() {
+            let next = units[(k + 1) % units.len()];
+            for (&from, &to) in block[u].iter().zip(&block[next]) {
+                image[from] = to;
+            }
+        }
+        self.points
+            .renaming(&image)
+            .expect("a permutation of a block's units is a product of verified swaps")
     }
 
     /// The relabelling that applies `before`, then `after` (`None` is the identity).
@@ -265,169 +361,6 @@ impl Symmetry {
             .get(&key)
             .expect("an automorphism maps actions to actions")
     }
-
-    /// Each point's signature at `model`.
-    fn signatures(&self, model: &KripkeModel) -> Vec<u64> {
-        let n = model.num_worlds();
-        let mut colour: Vec<u64> = model
-            .worlds()
-            .map(|w| {
-                let mut h = u64::from(model.is_designated(w)).wrapping_add(7);
-                for p in model.true_atoms(w) {
-                    h = h.wrapping_add(spread(self.atom_colour[p.index()]));
-                }
-                spread(h)
-            })
-            .collect();
-        let agents: Vec<_> = model.vocab().agents().collect();
-        let mut seen: Vec<u64> = vec![0; n];
-        let mut agent_signature = vec![0u64; agents.len()];
-        for round in 0..2 {
-            let mut next: Vec<u64> = colour.clone();
-            for &a in &agents {
-                successor_sums(model, a, &colour, &mut seen);
-                let ac = self.agent_colour[a.index()];
-                let mut total = 0u64;
-                for w in 0..n {
-                    let edge = mix(ac, seen[w]);
-                    next[w] = next[w].wrapping_add(spread(edge));
-                    total = total.wrapping_add(spread(mix(colour[w], seen[w])));
-                }
-                if round == 1 {
-                    agent_signature[a.index()] = total;
-                }
-            }
-            if round == 0 {
-                colour = next.into_iter().map(spread).collect();
-            }
-        }
-        let mut atom_signature = vec![0u64; self.atom_colour.len()];
-        for w in model.worlds() {
-            for p in model.true_atoms(w) {
-                atom_signature[p.index()] =
-                    atom_signature[p.index()].wrapping_add(spread(colour[w.index()]));
-            }
-        }
-        let mut signature: Vec<u64> = (0..self.points.len)
-            .map(|p| match self.points.agent[p] {
-                Some(a) => spread(mix(self.colour[p], agent_signature[a.index()])),
-                None => spread(self.colour[p]),
-            })
-            .collect();
-        for (p, (predicate, args)) in self.points.atoms.iter().enumerate() {
-            for (position, &x) in args.iter().enumerate() {
-                let h = mix(mix(*predicate as u64, position as u64), atom_signature[p]);
-                signature[x] = signature[x].wrapping_add(spread(h));
-            }
-        }
-        signature
-    }
-}
-
-/// The sum, over the worlds agent `a` considers possible from each world, of their colours,
-/// into `out` (per class once where the relation is stored by classes).
-fn successor_sums(model: &KripkeModel, a: del_core::AgentId, colour: &[u64], out: &mut [u64]) {
-    let relation = model.relation(a);
-    if let Some(class_of) = relation.classes() {
-        let classes = class_of.iter().map(|&c| c as usize + 1).max().unwrap_or(0);
-        let mut sums = vec![0u64; classes];
-        for (w, &c) in class_of.iter().enumerate() {
-            sums[c as usize] = sums[c as usize].wrapping_add(spread(colour[w]));
-        }
-        for (w, &c) in class_of.iter().enumerate() {
-            out[w] = sums[c as usize];
-        }
-        return;
-    }
-    for w in model.worlds() {
-        out[w.index()] = relation
-            .successors(w)
-            .iter()
-            .fold(0u64, |s, v| s.wrapping_add(spread(colour[v.index()])));
-    }
-}
-
-/// Whether `renaming` maps `model` (a contracted state) to an isomorphic model, decided
-/// directly when no two worlds have the same valuation (then an isomorphism can only map each
-/// world to the world whose valuation is its renamed valuation): `None` when two worlds share
-/// a valuation. Two contracted models are bisimilar exactly when they are isomorphic, so this
-/// is the same test as comparing canonical forms.
-///
-/// # Complexity
-///
-/// O(|W| · |P| / 64 + Σ_a |R_a|), with relations stored by classes compared class by class.
-fn fixed_by(model: &KripkeModel, renaming: &Renaming) -> Option<bool> {
-    let valuations = model.valuations();
-    let stride = valuations.stride();
-    let mut world_of: rustc_hash::FxHashMap<&[u64], usize> = rustc_hash::FxHashMap::default();
-    world_of.reserve(model.num_worlds());
-    for w in model.worlds() {
-        if world_of.insert(valuations.world(w), w.index()).is_some() {
-            return None;
-        }
-    }
-    let mut image = vec![0usize; model.num_worlds()];
-    let mut bits = vec![0u64; stride];
-    for w in model.worlds() {
-        bits.fill(0);
-        for p in model.true_atoms(w) {
-            let q = renaming.atoms[p.index()].index();
-            bits[q / 64] |= 1 << (q % 64);
-        }
-        let Some(&v) = world_of.get(&bits[..]) else {
-            return Some(false);
-        };
-        if model.is_designated(w) != model.is_designated(del_core::WorldId::new(v)) {
-            return Some(false);
-        }
-        image[w.index()] = v;
-    }
-    for a in model.vocab().agents() {
-        let from = model.relation(a);
-        let to = model.relation(renaming.agents[a.index()]);
-        let same = match (from.classes(), to.classes()) {
-            (Some(mine), Some(theirs)) => same_classes(mine, theirs, &image),
-            _ => model.worlds().all(|w| {
-                let successors = from.successors(w);
-                let target = del_core::WorldId::new(image[w.index()]);
-                to.successors(target).len() == successors.len()
-                    && successors
-                        .iter()
-                        .all(|v| to.has_edge(target, del_core::WorldId::new(image[v.index()])))
-            }),
-        };
-        if !same {
-            return Some(false);
-        }
-    }
-    Some(true)
-}
-
-/// Whether the bijection `image` maps the partition `mine` onto `theirs` (classes of each
-/// world, numbered densely).
-fn same_classes(mine: &[u32], theirs: &[u32], image: &[usize]) -> bool {
-    let classes = mine.len() + 1;
-    let mut forward = vec![u32::MAX; classes];
-    let mut backward = vec![u32::MAX; classes];
-    for (w, &c) in mine.iter().enumerate() {
-        let d = theirs[image[w]];
-        let (c, d) = (c as usize, d as usize);
-        if c >= classes || d >= classes {
-            return false;
-        }
-        if forward[c] == u32::MAX && backward[d] == u32::MAX {
-            forward[c] = d as u32;
-            backward[d] = c as u32;
-        } else if forward[c] != d as u32 || backward[d] != c as u32 {
-            return false;
-        }
-    }
-    true
-}
-
-/// A unit's signature: its points' signatures in order.
-fn unit_signature(unit: &[usize], signature: &[u64]) -> u64 {
-    unit.iter().fold(0, |h, &p| mix(h, signature[p]))
 }
 
 /// The index of the pair (i, j), i < j, among the pairs of `len` units in lexicographic
@@ -474,18 +407,4 @@ impl UnionFind {
             self.parent[ra.max(rb)] = ra.min(rb);
         }
     }
-}
-
-/// Combines two hash values (order matters).
-fn mix(h: u64, x: u64) -> u64 {
-    spread(h ^ x.wrapping_mul(0x9e37_79b9_7f4a_7c15)).wrapping_add(x)
-}
-
-/// A 64-bit finaliser (splitmix64's), so that sums of spread values make multiset hashes.
-fn spread(mut x: u64) -> u64 {
-    x ^= x >> 30;
-    x = x.wrapping_mul(0xbf58_476d_1ce5_e9b5);
-    x ^= x >> 27;
-    x = x.wrapping_mul(0x94d0_49bb_1331_11eb);
-    x ^ (x >> 31)
 }
