@@ -9,7 +9,6 @@ use del_core::{
     AgentId, AtomId, EventModel, Formula, KripkeModel, ModelBuilder, Vocabulary, WorldId,
 };
 use del_plan::ground_task::GroundTask;
-use del_plan::policy::Policy;
 use del_plan::search::{Outcome, Planner, PlannerConfig, Semantics, Sequence, StateSpace};
 use del_plan::validate::{validate_policy, validate_sequence, Step};
 use proptest::prelude::*;
@@ -18,7 +17,7 @@ use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
 mod common;
-use common::{corpus, random_task};
+use common::{corpus, random_task, tree_size};
 
 /// Agents a and b; atoms p(a), p(b) and q. The swap of a and b maps p(a) to p(b).
 fn vocab() -> Arc<Vocabulary> {
@@ -259,18 +258,6 @@ proptest! {
     }
 }
 
-/// The number of action nodes of the policy's tree (shared nodes counted once per path):
-/// the size AO* minimises.
-fn tree_size(policy: &Policy, node: Option<usize>) -> usize {
-    node.map_or(0, |id| {
-        1 + policy.nodes[id]
-            .branches
-            .iter()
-            .map(|b| tree_size(policy, b.next))
-            .sum::<usize>()
-    })
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
@@ -283,7 +270,7 @@ proptest! {
         match (&on, &off) {
             (Outcome::Solved(a), Outcome::Solved(b)) => {
                 prop_assert_eq!(a.depth(), b.depth());
-                prop_assert_eq!(tree_size(a, a.root), tree_size(b, b.root));
+                prop_assert_eq!(tree_size(a), tree_size(b));
                 let verdict = validate_policy(&task, a, semantics).unwrap();
                 prop_assert!(verdict.valid, "{}", verdict.reason);
             }

@@ -1,44 +1,63 @@
 //! Oracle tests of the search's pruning techniques: with each technique on or off, the planners
-//! reach the same outcome, and AO* the same policy (so the same depth and size), on the
-//! search laws' random tasks (single- and multi-pointed) and on the public corpus; and a
-//! task the relaxation proves unsolvable has no plan by the search without it.
+//! reach the same outcome, AO* a policy of the same depth and size and BFS a plan of the same
+//! length (symmetry reduction may return the image of a plan under a symmetry of the task, so
+//! the plans themselves are not compared), every plan validating on the uncontracted models,
+//! on the search laws' random tasks (single- and multi-pointed) and on the public corpus; and
+//! a task the relaxation proves unsolvable has no plan by the search without it.
 
 mod common;
 
 use common::random_task::arb_task_with;
+use common::tree_size;
 use del_plan::ground_task::GroundTask;
 use del_plan::search::{relaxed_dead_end, Outcome, Planner, PlannerConfig, Semantics};
 use del_plan::validate::validate_policy;
 use proptest::prelude::*;
 
-/// Every technique on (the default), every one off, and each one off alone.
+/// Every technique on (the default), every one off, and each one on alone.
 fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
-    let off = base.with_relaxation(false).with_unsolvable_memo(false);
+    let off = base
+        .with_relaxation(false)
+        .with_unsolvable_memo(false)
+        .with_symmetry(false);
     vec![
         ("all on", base),
         ("all off", off),
         ("relaxation alone", off.with_relaxation(true)),
         ("memo alone", off.with_unsolvable_memo(true)),
+        ("symmetry alone", off.with_symmetry(true)),
     ]
 }
 
-/// What a search decided, comparable across techniques: the policy (AO*) or the sequence's
-/// names (BFS), or unsolvable; `None` if a limit stopped it.
+/// What a search decided, comparable across techniques: a policy's depth and size (AO*;
+/// a sequence's length twice for BFS), or unsolvable; `None` if a limit stopped it.
 #[derive(Clone, PartialEq, Eq, Debug)]
 enum Decided {
-    Policy(del_plan::policy::Policy),
+    Solved { depth: usize, size: usize },
     Unsolvable,
 }
 
 fn decide<P>(
     outcome: Outcome<P>,
     policy: impl FnOnce(P) -> del_plan::policy::Policy,
-) -> Option<Decided> {
-    match outcome {
-        Outcome::Solved(p) => Some(Decided::Policy(policy(p))),
+    task: &GroundTask,
+    semantics: Semantics,
+) -> Result<Option<Decided>, String> {
+    Ok(match outcome {
+        Outcome::Solved(p) => {
+            let policy = policy(p);
+            let verdict = validate_policy(task, &policy, semantics).map_err(|e| e.to_string())?;
+            if !verdict.valid {
+                return Err(format!("invalid policy: {}", verdict.reason));
+            }
+            Some(Decided::Solved {
+                depth: policy.depth(),
+                size: tree_size(&policy),
+            })
+        }
         Outcome::Unsolvable => Some(Decided::Unsolvable),
         Outcome::Stopped(_) => None,
-    }
+    })
 }
 
 /// For AO* and BFS: every configuration of `configs` decides as the last does (a search a
@@ -47,29 +66,23 @@ fn same_under(
     task: &GroundTask,
     configs: Vec<(&'static str, PlannerConfig)>,
 ) -> Result<(), String> {
-    let mut reference: [Option<Decided>; 2] = [None, None];
+    let mut reference: [Option<(&str, Decided)>; 2] = [None, None];
     for (name, config) in configs.into_iter().rev() {
         let semantics = config.semantics();
         let planner = Planner::new(task, config);
-        let aostar = decide(planner.aostar().map_err(|e| e.to_string())?.0, |p| p);
-        let bfs = decide(planner.bfs().map_err(|e| e.to_string())?.0, |s| {
-            s.to_policy()
-        });
+        let with_name = |e: String| format!("{name}: {e}");
+        let aostar = planner.aostar().map_err(|e| e.to_string())?.0;
+        let aostar = decide(aostar, |p| p, task, semantics).map_err(with_name)?;
+        let bfs = planner.bfs().map_err(|e| e.to_string())?.0;
+        let bfs = decide(bfs, |s| s.to_policy(), task, semantics).map_err(with_name)?;
         for (k, got) in [aostar, bfs].into_iter().enumerate() {
             let Some(got) = got else { continue };
-            if let Decided::Policy(policy) = &got {
-                let verdict =
-                    validate_policy(task, policy, semantics).map_err(|e| e.to_string())?;
-                if !verdict.valid {
-                    return Err(format!("{name}: invalid policy: {}", verdict.reason));
-                }
-            }
             match &reference[k] {
-                None => reference[k] = Some(got),
-                Some(expected) if *expected != got => {
+                None => reference[k] = Some((name, got)),
+                Some((first, expected)) if *expected != got => {
                     return Err(format!(
-                        "{} with {name}: {got:?}, without any technique: {expected:?}",
-                        ["aostar", "bfs"][k]
+                        "{} with {name}: {got:?}, with {first}: {expected:?}",
+                        ["aostar", "bfs"][k],
                     ))
                 }
                 Some(_) => {}
@@ -117,10 +130,11 @@ proptest! {
             }
             let planner = Planner::new(&task, off);
             let outcome = if conditional {
-                decide(planner.aostar().unwrap().0, |p| p)
+                decide(planner.aostar().unwrap().0, |p| p, &task, semantics)
             } else {
-                decide(planner.bfs().unwrap().0, |s| s.to_policy())
+                decide(planner.bfs().unwrap().0, |s| s.to_policy(), &task, semantics)
             };
+            let outcome = outcome.map_err(TestCaseError::fail)?;
             prop_assert!(
                 matches!(outcome, Some(Decided::Unsolvable) | None),
                 "refuted ({refuted:?}) but {outcome:?}"

@@ -7,7 +7,9 @@
 //! nodes of its tree) is smaller. Remaining ties go first to the policy that branches later
 //! (at each node a non-branching action before a sensing one: agents tell what they know
 //! before anyone looks further, so a run cut short leaves more agents knowing more), then to
-//! the action that comes first in the task's order. Depth alone has optimal substructure (OR nodes take the minimum, AND nodes
+//! the action that comes first in the task's order (with symmetry reduction, in the order of
+//! the stored representative's actions: the policy may then be the image of the one found
+//! without it under a symmetry of the task, of the same depth and size). Depth alone has optimal substructure (OR nodes take the minimum, AND nodes
 //! one plus the maximum over outcomes), size under a fixed depth does not, so the search runs
 //! in two phases:
 //!
@@ -242,9 +244,6 @@ pub(super) fn search(
     config: PlannerConfig,
     progress: Option<Arc<SearchProgress>>,
 ) -> Result<(Outcome<Policy>, Stats), SearchError> {
-    // Symmetry reduction is off unless asked for: the last tie-break of the cost model is
-    // the real task's action order (see `PlannerConfig::with_symmetry`).
-    let config = config.with_symmetry(config.symmetry().unwrap_or(false));
     let mut graph = Graph {
         space: StateSpace::new(task, config).with_progress(progress),
         ands: Vec::new(),

@@ -326,10 +326,10 @@ impl PlannerConfig {
     /// and it is mapped back to the task's real actions. Off, every state is its own
     /// representative.
     ///
-    /// Unless set, it is on for the sequential strategies and off for AO*: AO*'s last
-    /// tie-break (the action first in the task's order) is over real actions, which a
-    /// search over representatives does not see, so with it on AO* may return another
-    /// policy of the same depth and size (the image of the one it returns without).
+    /// Unless set, it is on for every strategy. AO*'s last tie-break (the action first in
+    /// the task's order) is then over the representatives' actions, so AO* may return a
+    /// policy other than the one it finds without, of the same depth and size (its image
+    /// under a symmetry of the task).
     #[must_use]
     pub fn with_symmetry(mut self, on: bool) -> Self {
         self.symmetry = Some(on);

@@ -460,7 +460,7 @@ impl<'t> StateSpace<'t> {
             keep.add_action(action);
         }
         let started = Instant::now();
-        // Unless told otherwise, a state space reduces by symmetry (AO* says otherwise).
+        // Unless told otherwise, a state space reduces by symmetry.
         let symmetry = if config.symmetry().unwrap_or(true) {
             Symmetry::of(task, &keep)
         } else {

@@ -48,6 +48,21 @@ pub fn muddy_child_problem(children: usize, muddy: impl Fn(usize) -> bool) -> St
     )
 }
 
+/// The number of action nodes of `policy`'s tree (a node shared by several branches counted
+/// once per branch): the size AO* minimises.
+pub fn tree_size(policy: &del_plan::policy::Policy) -> usize {
+    fn below(policy: &del_plan::policy::Policy, node: Option<usize>) -> usize {
+        node.map_or(0, |id| {
+            1 + policy.nodes[id]
+                .branches
+                .iter()
+                .map(|b| below(policy, b.next))
+                .sum::<usize>()
+        })
+    }
+    below(policy, policy.root)
+}
+
 /// Runs `delkit` with `args`.
 pub fn delkit(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_delkit"))

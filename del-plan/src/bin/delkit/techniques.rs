@@ -15,12 +15,12 @@ pub struct Techniques {
     #[arg(long)]
     pub no_unsolvable_memo: bool,
     /// No symmetry reduction: every state is its own representative (the outcome and the
-    /// plan's length, depth and size are the same; for measuring what it saves). By default
-    /// it is on for bfs, astar and greedy and off for aostar.
+    /// plan's length, depth and size are the same, the plan may be another one's image
+    /// under a symmetry of the task; for measuring what it saves).
     #[arg(long, conflicts_with = "symmetry")]
     pub no_symmetry: bool,
-    /// Symmetry reduction for aostar too (a policy of the same depth and size, which may be
-    /// the image of the default one under a symmetry of the task).
+    /// Symmetry reduction (the default for every strategy; kept so that scripts written
+    /// when aostar had it off still run).
     #[arg(long)]
     pub symmetry: bool,
 }
