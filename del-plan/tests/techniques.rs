@@ -1,9 +1,9 @@
 //! Oracle tests of the search's pruning techniques: with each technique on or off, the planners
 //! reach the same outcome, AO* a policy of the same depth and size and BFS a plan of the same
-//! length (symmetry reduction may return the image of a plan under a symmetry of the task, so
-//! the plans themselves are not compared), every plan validating on the uncontracted models,
-//! on the search laws' random tasks (single- and multi-pointed) and on the public corpus; and
-//! a task the relaxation proves unsolvable has no plan by the search without it.
+//! length, every plan validating on the uncontracted models (the same plan, unless symmetry
+//! reduction is set otherwise: then it may be the image of the plan under a symmetry of the
+//! task), on the search laws' random tasks (single- and multi-pointed) and on the public
+//! corpus; and a task the relaxation proves unsolvable has no plan by the search without it.
 
 mod common;
 
@@ -19,22 +19,34 @@ fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
     let off = base
         .with_relaxation(false)
         .with_unsolvable_memo(false)
+        .with_commutation(false)
         .with_symmetry(false);
     vec![
         ("all on", base),
         ("all off", off),
         ("relaxation alone", off.with_relaxation(true)),
         ("memo alone", off.with_unsolvable_memo(true)),
+        ("commutation alone", off.with_commutation(true)),
         ("symmetry alone", off.with_symmetry(true)),
     ]
 }
 
-/// What a search decided, comparable across techniques: a policy's depth and size (AO*;
-/// a sequence's length twice for BFS), or unsolvable; `None` if a limit stopped it.
+/// What a search decided, comparable across techniques: the policy (AO*) or the sequence as
+/// one (BFS), or unsolvable; `None` if a limit stopped it.
 #[derive(Clone, PartialEq, Eq, Debug)]
 enum Decided {
-    Solved { depth: usize, size: usize },
+    Solved(del_plan::policy::Policy),
     Unsolvable,
+}
+
+impl Decided {
+    /// What every technique must keep: the outcome, and a policy's depth and tree size.
+    fn cost(&self) -> Option<(usize, usize)> {
+        match self {
+            Decided::Solved(policy) => Some((policy.depth(), tree_size(policy))),
+            Decided::Unsolvable => None,
+        }
+    }
 }
 
 fn decide<P>(
@@ -50,10 +62,7 @@ fn decide<P>(
             if !verdict.valid {
                 return Err(format!("invalid policy: {}", verdict.reason));
             }
-            Some(Decided::Solved {
-                depth: policy.depth(),
-                size: tree_size(&policy),
-            })
+            Some(Decided::Solved(policy))
         }
         Outcome::Unsolvable => Some(Decided::Unsolvable),
         Outcome::Stopped(_) => None,
@@ -61,14 +70,19 @@ fn decide<P>(
 }
 
 /// For AO* and BFS: every configuration of `configs` decides as the last does (a search a
-/// limit stopped is not compared), and every plan validates.
+/// limit stopped is not compared), and every plan validates. Configurations with symmetry
+/// reduction set alike return the same plan; across the two settings only the outcome and
+/// the plan's depth and size are compared (a symmetric run may return the image of the
+/// plan under a symmetry of the task).
 fn same_under(
     task: &GroundTask,
     configs: Vec<(&'static str, PlannerConfig)>,
 ) -> Result<(), String> {
-    let mut reference: [Option<(&str, Decided)>; 2] = [None, None];
+    // For AO* and BFS, the first decision met with symmetry reduction off and on.
+    let mut reference: [[Option<(&str, Decided)>; 2]; 2] = Default::default();
     for (name, config) in configs.into_iter().rev() {
         let semantics = config.semantics();
+        let symmetric = usize::from(config.symmetry() != Some(false));
         let planner = Planner::new(task, config);
         let with_name = |e: String| format!("{name}: {e}");
         let aostar = planner.aostar().map_err(|e| e.to_string())?.0;
@@ -77,16 +91,24 @@ fn same_under(
         let bfs = decide(bfs, |s| s.to_policy(), task, semantics).map_err(with_name)?;
         for (k, got) in [aostar, bfs].into_iter().enumerate() {
             let Some(got) = got else { continue };
-            match &reference[k] {
-                None => reference[k] = Some((name, got)),
-                Some((first, expected)) if *expected != got => {
+            let strategy = ["aostar", "bfs"][k];
+            for (setting, known) in reference[k].iter().enumerate() {
+                let Some((first, expected)) = known else {
+                    continue;
+                };
+                let same = if setting == symmetric {
+                    *expected == got
+                } else {
+                    matches!((expected, &got), (Decided::Unsolvable, Decided::Unsolvable))
+                        || (expected.cost().is_some() && expected.cost() == got.cost())
+                };
+                if !same {
                     return Err(format!(
-                        "{} with {name}: {got:?}, with {first}: {expected:?}",
-                        ["aostar", "bfs"][k],
-                    ))
+                        "{strategy} with {name}: {got:?}, with {first}: {expected:?}"
+                    ));
                 }
-                Some(_) => {}
             }
+            reference[k][symmetric].get_or_insert((name, got));
         }
     }
     Ok(())
