@@ -35,6 +35,7 @@ proptest! {
             for a in model.vocab().agents() {
                 let word = model.successors(a, w).iter().fold(0u64, |acc, v| acc | 1 << v.index());
                 prop_assert_eq!(state.successor_word(a, w.index()), word);
+                prop_assert_eq!(state.successor_row(a)[w.index()], word);
             }
         }
     }

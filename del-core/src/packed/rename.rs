@@ -57,6 +57,22 @@ impl<'a> PackedRef<'a> {
         self.successors()[a.index() * n + w]
     }
 
+    /// The worlds agent `a` considers possible at each world, as words (see
+    /// [`successor_word`](Self::successor_word)).
+    ///
+    /// # Panics
+    ///
+    /// If `a` is not an agent of the state.
+    #[must_use]
+    pub fn successor_row(self, a: AgentId) -> &'a [u64] {
+        let n = self.num_worlds();
+        assert!(
+            a.index() < self.num_agents(),
+            "agent {a:?} of a packed state"
+        );
+        &self.successors()[a.index() * n..(a.index() + 1) * n]
+    }
+
     /// Appends to `out` the packed canonical form of this state with atom `p` renamed
     /// `atoms[p]` and agent `a` renamed `agents[a]`: the words that
     /// [`PackedState::from_canonical`](super::PackedState::from_canonical) gives for

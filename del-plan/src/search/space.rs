@@ -859,11 +859,16 @@ impl<'t> StateSpace<'t> {
         match done {
             PackedUpdate::NotApplicable => {}
             PackedUpdate::Packed => {
-                let whole = out.push_packed(cache.whole(), reduce);
+                // A result that is a stored state is a representative already (renaming is
+                // only needed to find a representative for a state not met in this form).
+                let reduce_new = |packed: PackedRef<'_>| {
+                    reduce.filter(|_| self.table.find_packed(packed).is_none())
+                };
+                let whole = out.push_packed(cache.whole(), reduce_new(cache.whole()));
                 let first = out.outcomes.len();
                 if split {
                     for (event, packed) in cache.outcomes() {
-                        let result = out.push_packed(packed, reduce);
+                        let result = out.push_packed(packed, reduce_new(packed));
                         out.outcomes.push((event, result));
                     }
                 }

@@ -114,13 +114,7 @@ impl Symmetry {
             })
             .collect();
         let agent = points.of_agent.iter().map(|&p| colour[p]).collect();
-        let colours = Colours {
-            point: colour,
-            atom,
-            agent,
-            agent_of: points.agent.clone(),
-            atom_args: points.atoms.clone(),
-        };
+        let colours = Colours::new(colour, atom, agent, points.agent.clone(), &points.atoms);
         let mut swaps = Vec::new();
         let mut swap_renamings = Vec::new();
         for block in &group.blocks {

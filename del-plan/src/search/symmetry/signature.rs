@@ -58,8 +58,8 @@ impl View<'_> {
     fn successor_sums(self, a: AgentId, colour: &[u64], sums: &mut Vec<u64>, out: &mut [u64]) {
         match self {
             View::Packed(packed) => {
-                for (w, slot) in out.iter_mut().enumerate() {
-                    let mut word = packed.successor_word(a, w);
+                for (slot, &row) in out.iter_mut().zip(packed.successor_row(a)) {
+                    let mut word = row;
                     let mut total = 0u64;
                     while word != 0 {
                         total = total.wrapping_add(colour[word.trailing_zeros() as usize]);
@@ -99,15 +99,54 @@ impl View<'_> {
 pub(super) struct Colours {
     /// Each point's colour: its block and position in its unit, or its own number for a
     /// point no symmetry moves.
-    pub(super) point: Vec<u64>,
+    point: Vec<u64>,
     /// Each atom's colour (its predicate and its arguments' colours), spread.
-    pub(super) atom: Vec<u64>,
+    atom: Vec<u64>,
     /// Each agent's colour.
-    pub(super) agent: Vec<u64>,
+    agent: Vec<u64>,
     /// Each point's agent, if it is one.
-    pub(super) agent_of: Vec<Option<AgentId>>,
-    /// Each atom's predicate and argument points.
-    pub(super) atom_args: Vec<(usize, Vec<usize>)>,
+    agent_of: Vec<Option<AgentId>>,
+    /// For each atom, the points it names, each with the colour of its predicate and
+    /// position there.
+    naming: Vec<Vec<(usize, u64)>>,
+    /// What the atoms contribute to each point's signature at a state where none holds.
+    none_true: Vec<u64>,
+}
+
+impl Colours {
+    /// The colours of points, atoms and agents, with `atom_args` each atom's predicate and
+    /// argument points.
+    pub(super) fn new(
+        point: Vec<u64>,
+        atom: Vec<u64>,
+        agent: Vec<u64>,
+        agent_of: Vec<Option<AgentId>>,
+        atom_args: &[(usize, Vec<usize>)],
+    ) -> Self {
+        let naming: Vec<Vec<(usize, u64)>> = atom_args
+            .iter()
+            .map(|(predicate, args)| {
+                args.iter()
+                    .enumerate()
+                    .map(|(position, &x)| (x, mix(*predicate as u64, position as u64)))
+                    .collect()
+            })
+            .collect();
+        let mut none_true = vec![0u64; point.len()];
+        for names in &naming {
+            for &(x, c) in names {
+                none_true[x] = none_true[x].wrapping_add(spread(mix(c, 0)));
+            }
+        }
+        Self {
+            point,
+            atom,
+            agent,
+            agent_of,
+            naming,
+            none_true,
+        }
+    }
 }
 
 /// The buffers of [`Colours::signatures`], reused from state to state.
@@ -119,6 +158,8 @@ pub(crate) struct SignatureScratch {
     sums: Vec<u64>,
     agent: Vec<u64>,
     atom: Vec<u64>,
+    /// The atoms true at some world (bits).
+    somewhere: Vec<u64>,
     /// The signatures of the last state, one per point.
     pub(super) point: Vec<u64>,
 }
@@ -143,12 +184,18 @@ impl Colours {
             sums,
             agent,
             atom,
+            somewhere,
             point,
         } = scratch;
+        somewhere.clear();
+        somewhere.resize(self.atom.len().div_ceil(64), 0);
         colour.clear();
         colour.extend((0..n).map(|w| {
             let mut h = u64::from(state.is_designated(w)).wrapping_add(7);
-            state.for_true_atoms(w, |p| h = h.wrapping_add(self.atom[p]));
+            state.for_true_atoms(w, |p| {
+                h = h.wrapping_add(self.atom[p]);
+                somewhere[p / 64] |= 1 << (p % 64);
+            });
             spread(h)
         }));
         seen.clear();
@@ -181,16 +228,29 @@ impl Colours {
             state.for_true_atoms(w, |p| atom[p] = atom[p].wrapping_add(c));
         }
         point.clear();
-        point.extend(self.point.iter().zip(&self.agent_of).map(
-            |(&colour, agent_of)| match agent_of {
-                Some(a) => spread(mix(colour, agent[a.index()])),
-                None => spread(colour),
-            },
-        ));
-        for (p, (predicate, args)) in self.atom_args.iter().enumerate() {
-            for (position, &x) in args.iter().enumerate() {
-                let h = mix(mix(*predicate as u64, position as u64), atom[p]);
-                point[x] = point[x].wrapping_add(spread(h));
+        point.extend(
+            self.point
+                .iter()
+                .zip(&self.agent_of)
+                .zip(&self.none_true)
+                .map(|((&colour, agent_of), &none)| {
+                    let own = match agent_of {
+                        Some(a) => spread(mix(colour, agent[a.index()])),
+                        None => spread(colour),
+                    };
+                    own.wrapping_add(none)
+                }),
+        );
+        // Only the atoms true somewhere change a point's signature from `none_true`.
+        for (k, &word) in somewhere.iter().enumerate() {
+            let mut word = word;
+            while word != 0 {
+                let p = k * 64 + word.trailing_zeros() as usize;
+                word &= word - 1;
+                for &(x, c) in &self.naming[p] {
+                    let change = spread(mix(c, atom[p])).wrapping_sub(spread(mix(c, 0)));
+                    point[x] = point[x].wrapping_add(change);
+                }
             }
         }
     }
