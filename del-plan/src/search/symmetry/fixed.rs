@@ -93,14 +93,18 @@ fn worlds_by_valuation(model: &KripkeModel) -> Option<FxHashMap<&[u64], usize>> 
 ///
 /// O(|W| · |P| / 64 + Σ_a |R_a|), with relations stored by classes compared class by class.
 fn fixed_by(model: &KripkeModel, renaming: &Renaming, world_of: &FxHashMap<&[u64], usize>) -> bool {
-    let stride = model.valuations().stride();
+    let valuations = model.valuations();
     let mut image = vec![0usize; model.num_worlds()];
-    let mut bits = vec![0u64; stride];
+    let mut bits = vec![0u64; valuations.stride()];
     for w in model.worlds() {
         bits.fill(0);
-        for p in model.true_atoms(w) {
-            let q = renaming.atoms[p.index()].index();
-            bits[q / 64] |= 1 << (q % 64);
+        for (k, &word) in valuations.world(w).iter().enumerate() {
+            let mut word = word;
+            while word != 0 {
+                let q = renaming.atoms[k * 64 + word.trailing_zeros() as usize].index();
+                bits[q / 64] |= 1 << (q % 64);
+                word &= word - 1;
+            }
         }
         let Some(&v) = world_of.get(&bits[..]) else {
             return false;

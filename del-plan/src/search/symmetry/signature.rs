@@ -33,22 +33,17 @@ impl View<'_> {
         }
     }
 
-    /// Calls `f` with each atom true at world `w`.
+    /// Calls `f` with each atom true at world `w` (read off its valuation's words).
     fn for_true_atoms(self, w: usize, mut f: impl FnMut(usize)) {
-        match self {
-            View::Packed(packed) => {
-                for (k, &word) in packed.valuation(w).iter().enumerate() {
-                    let mut word = word;
-                    while word != 0 {
-                        f(k * 64 + word.trailing_zeros() as usize);
-                        word &= word - 1;
-                    }
-                }
-            }
-            View::Model(model) => {
-                for p in model.true_atoms(WorldId::new(w)) {
-                    f(p.index());
-                }
+        let valuation = match self {
+            View::Packed(packed) => packed.valuation(w),
+            View::Model(model) => model.valuations().world(WorldId::new(w)),
+        };
+        for (k, &word) in valuation.iter().enumerate() {
+            let mut word = word;
+            while word != 0 {
+                f(k * 64 + word.trailing_zeros() as usize);
+                word &= word - 1;
             }
         }
     }
