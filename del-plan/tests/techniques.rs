@@ -20,6 +20,7 @@ fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
         .with_relaxation(false)
         .with_unsolvable_memo(false)
         .with_commutation(false)
+        .with_depth_bound(false)
         .with_symmetry(false);
     vec![
         ("all on", base),
@@ -27,6 +28,7 @@ fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
         ("relaxation alone", off.with_relaxation(true)),
         ("memo alone", off.with_unsolvable_memo(true)),
         ("commutation alone", off.with_commutation(true)),
+        ("depth bound alone", off.with_depth_bound(true)),
         ("symmetry alone", off.with_symmetry(true)),
     ]
 }
