@@ -3,11 +3,13 @@
 
 use crate::error::{Error, Result};
 use crate::guard::{detached, guarded};
+use crate::plan::Task;
 use crate::steps;
 use crate::table;
 use del_core::{KripkeModel, WorldSet};
 use del_plan::ground_task::GroundTask;
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList};
 use std::sync::Arc;
 
@@ -16,21 +18,56 @@ use std::sync::Arc;
 /// States are immutable; `apply` returns new ones. A state belongs to the task it came
 /// from, whose atoms, agents and actions its methods name.
 #[pyclass(module = "delkit", frozen)]
-#[derive(Debug)]
 pub struct State {
     pub(crate) task: Arc<GroundTask>,
+    /// The Python `Task` of `task`, made on first use when the state was not made by one.
+    /// Every state derived from this one shares it, so that pickling many states of one task
+    /// writes the task once (pickle keeps one copy of an object it meets twice), and their
+    /// copies share one task again.
+    task_object: PyOnceLock<Py<Task>>,
     pub(crate) model: Arc<KripkeModel>,
     /// What led here: `initial`, an action, `action → event`.
     pub(crate) label: String,
+}
+
+impl std::fmt::Debug for State {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("State")
+            .field("problem", &self.task.problem)
+            .field("model", &self.model)
+            .field("label", &self.label)
+            .finish_non_exhaustive()
+    }
 }
 
 impl State {
     pub(crate) fn new(task: Arc<GroundTask>, model: KripkeModel, label: String) -> Self {
         Self {
             task,
+            task_object: PyOnceLock::new(),
             model: Arc::new(model),
             label,
         }
+    }
+
+    /// This state, as one of the Python task `task` (whose task it must be).
+    pub(crate) fn of_task(self, task: &Bound<'_, Task>) -> Self {
+        debug_assert!(Arc::ptr_eq(&task.get().inner, &self.task));
+        let _ = self.task_object.set(task.py(), task.clone().unbind());
+        self
+    }
+
+    /// The Python task of this state.
+    fn task_object<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, Task>> {
+        let task = self.task_object.get_or_try_init(py, || {
+            Py::new(
+                py,
+                Task {
+                    inner: self.task.clone(),
+                },
+            )
+        })?;
+        Ok(task.bind(py).clone())
     }
 
     fn formula(&self, text: &str) -> Result<del_core::Formula> {
@@ -88,6 +125,13 @@ impl State {
     #[getter]
     fn designated_worlds(&self) -> Vec<String> {
         self.names(self.model.designated())
+    }
+
+    /// The task this state belongs to (the same object for every state reached from one
+    /// task's `initial_state`).
+    #[getter]
+    fn task<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, Task>> {
+        self.task_object(py)
     }
 
     /// What led to this state: `initial`, an action, or `action → event`.
@@ -174,9 +218,10 @@ impl State {
                 .collect())
         })?;
         let branches = states.len() > 1 || outcome.is_some();
+        let task_object = self.task_object(py)?;
         let mut made: Vec<State> = states
             .into_iter()
-            .map(|(label, model)| State::new(self.task.clone(), model, label))
+            .map(|(label, model)| State::new(self.task.clone(), model, label).of_task(&task_object))
             .collect();
         let result = if branches && outcome.is_none() {
             PyList::new(py, made)
@@ -208,7 +253,12 @@ impl State {
         groups: Vec<Vec<String>>,
     ) -> Result<Bound<'py, PyDict>> {
         let mut table = guarded(|| table::table(&self.task.vocab, family, agents, groups))?;
-        table.push(self.label.clone(), &self.model);
+        let (label, model) = (self.label.clone(), self.model.clone());
+        // The row's knowledge is computed over every world reachable from the designated ones.
+        let table = detached(py, move || {
+            table.push(label, &model);
+            Ok(table)
+        })?;
         let row = table
             .rows()
             .first()
@@ -253,19 +303,108 @@ impl State {
     }
 
     /// Whether every agent's relation is an equivalence (the model is S5).
-    fn is_s5(&self) -> bool {
-        self.model.is_s5()
+    fn is_s5(&self, py: Python<'_>) -> Result<bool> {
+        let model = self.model.clone();
+        detached(py, move || Ok(model.is_s5()))
     }
 
     /// The state in Graphviz DOT.
-    fn to_dot(&self) -> String {
-        self.model.to_dot()
+    fn to_dot(&self, py: Python<'_>) -> Result<String> {
+        let model = self.model.clone();
+        detached(py, move || Ok(model.to_dot()))
     }
 
     /// SVG for notebooks (None when Graphviz's `dot` is not installed).
     fn _repr_svg_(&self, py: Python<'_>) -> Option<String> {
         let dot = self.model.to_dot();
         py.detach(move || crate::display::graphviz_svg(&dot))
+    }
+
+    /// The same state of the same task: equal worlds in the same order (names, valuations),
+    /// relations and designated worlds. The label (how it was reached) is not compared.
+    fn __eq__(&self, py: Python<'_>, other: &Bound<'_, PyAny>) -> Result<bool> {
+        let Ok(other) = other.cast::<State>() else {
+            return Ok(false);
+        };
+        let other = other.get();
+        if Arc::ptr_eq(&self.model, &other.model) {
+            return Ok(true);
+        }
+        Ok(same_model(&self.model, &other.model)
+            && crate::plan::same_task(py, &self.task, &other.task)?)
+    }
+
+    /// A hash consistent with `==`.
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        let m = &*self.model;
+        (m.num_worlds(), m.designated().len(), &self.task.problem).hash(&mut hasher);
+        hasher.finish()
+    }
+
+    /// Pickling as its task (through its ground JSON), its worlds (name and true atoms), each
+    /// agent's edges, its designated worlds and its label.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let this = slf.get();
+        let rebuild = py
+            .import("delkit._lib")?
+            .getattr("State")?
+            .getattr("_from_pickle")?;
+        let m = &*this.model;
+        let worlds: Vec<(String, Vec<usize>)> = m
+            .worlds()
+            .map(|w| {
+                let atoms = m.true_atoms(w).map(|p| p.index()).collect();
+                (m.world_name(w).into_owned(), atoms)
+            })
+            .collect();
+        let edges: Vec<Vec<(usize, usize)>> = this
+            .task
+            .vocab
+            .agents()
+            .map(|a| {
+                m.relation(a)
+                    .edges()
+                    .map(|(u, v)| (u.index(), v.index()))
+                    .collect()
+            })
+            .collect();
+        let designated: Vec<usize> = m.designated().iter().map(|w| w.index()).collect();
+        let args = (
+            this.task_object(py)?,
+            worlds,
+            edges,
+            designated,
+            this.label.clone(),
+        );
+        Ok((rebuild, args).into_pyobject(py)?.into_any())
+    }
+
+    /// The inverse of `__reduce__`: a model rebuilt over the task's vocabulary, refused with
+    /// `ValueError` when the parts do not make one (an atom, agent or world out of range).
+    #[staticmethod]
+    fn _from_pickle(
+        task: &Bound<'_, Task>,
+        worlds: Vec<(String, Vec<usize>)>,
+        edges: Vec<Vec<(usize, usize)>>,
+        designated: Vec<usize>,
+        label: String,
+    ) -> Result<State> {
+        let inner = task.get().inner.clone();
+        let model = guarded(|| rebuild_model(&inner, &worlds, &edges, &designated))?;
+        Ok(State::new(inner, model, label).of_task(task))
+    }
+
+    /// States are immutable: a copy is the state itself.
+    fn __copy__(slf: Py<Self>) -> Py<Self> {
+        slf
+    }
+
+    /// States are immutable: a deep copy is the state itself.
+    fn __deepcopy__(slf: Py<Self>, _memo: &Bound<'_, PyAny>) -> Py<Self> {
+        slf
     }
 
     fn __repr__(&self) -> String {
@@ -280,25 +419,93 @@ impl State {
 
 impl State {
     fn world(&self, world: &Bound<'_, PyAny>) -> Result<del_core::WorldId> {
-        if let Ok(index) = world.extract::<usize>() {
-            if index < self.model.num_worlds() {
-                return Ok(del_core::WorldId::new(index));
-            }
-            return Err(Error::Value(format!(
-                "world {index} out of range (the state has {} worlds)",
-                self.model.num_worlds()
-            )));
-        }
         if let Ok(name) = world.extract::<String>() {
             return self.model.world_by_name(&name).ok_or_else(|| {
                 Error::UnknownName(format!("the state has no world named `{name}`"))
             });
         }
-        Err(Error::Type(format!(
-            "world: expected an index or a name, got {}",
-            steps::type_name(world)
+        let index = crate::numbers::natural(world, "world").map_err(|e| match e {
+            Error::Type(_) => Error::Type(format!(
+                "world: expected an index or a name, got {}",
+                steps::type_name(world)
+            )),
+            other => other,
+        })?;
+        if index < self.model.num_worlds() {
+            return Ok(del_core::WorldId::new(index));
+        }
+        Err(Error::Value(format!(
+            "world {index} out of range (the state has {} worlds)",
+            self.model.num_worlds()
         )))
     }
+}
+
+/// Whether two models are the same world for world: names, valuations, every agent's edges,
+/// designated worlds.
+fn same_model(a: &KripkeModel, b: &KripkeModel) -> bool {
+    let (va, vb) = (a.vocab(), b.vocab());
+    if a.num_worlds() != b.num_worlds()
+        || va.num_agents() != vb.num_agents()
+        || a.designated() != b.designated()
+    {
+        return false;
+    }
+    let worlds_agree = a.worlds().all(|w| {
+        a.world_name(w) == b.world_name(w)
+            && a.true_atoms(w)
+                .map(|p| va.atom_name(p))
+                .eq(b.true_atoms(w).map(|p| vb.atom_name(p)))
+    });
+    worlds_agree
+        && va
+            .agents()
+            .all(|g| a.relation(g).edges().eq(b.relation(g).edges()))
+}
+
+/// A model of `task` from its parts (as `State.__reduce__` writes them).
+fn rebuild_model(
+    task: &GroundTask,
+    worlds: &[(String, Vec<usize>)],
+    edges: &[Vec<(usize, usize)>],
+    designated: &[usize],
+) -> Result<KripkeModel> {
+    let vocab = &task.vocab;
+    let out_of_range = |what: &str, index: usize, count: usize| {
+        Error::Value(format!(
+            "state: {what} {index} out of range (there are {count})"
+        ))
+    };
+    if edges.len() != vocab.num_agents() {
+        return Err(Error::Value(format!(
+            "state: {} relations for {} agents",
+            edges.len(),
+            vocab.num_agents()
+        )));
+    }
+    let mut builder = del_core::ModelBuilder::new(vocab.clone());
+    for (name, atoms) in worlds {
+        if let Some(&p) = atoms.iter().find(|&&p| p >= vocab.num_atoms()) {
+            return Err(out_of_range("atom", p, vocab.num_atoms()));
+        }
+        builder.add_named_world(name, atoms.iter().map(|&p| del_core::AtomId::new(p)));
+    }
+    let world = |w: usize| {
+        (w < worlds.len())
+            .then(|| del_core::WorldId::new(w))
+            .ok_or_else(|| out_of_range("world", w, worlds.len()))
+    };
+    for (agent, pairs) in vocab.agents().zip(edges) {
+        for &(u, v) in pairs {
+            builder.add_edge(agent, world(u)?, world(v)?);
+        }
+    }
+    for &w in designated {
+        builder.designate(world(w)?);
+    }
+    builder
+        .build()
+        .map_err(|e| Error::Value(format!("state: {e}")))
 }
 
 fn not_applicable(action: &str, how: &str) -> Error {
