@@ -288,13 +288,14 @@ pub(super) fn search(
     // Phase 2: the smallest tree of that depth.
     let mut sizer = Sizer {
         memo: FxHashMap::default(),
+        bounds: config.size_bounds(),
     };
-    let size = sizer.size(&mut graph, 0, depth)?;
+    let size = sizer.size(&mut graph, 0, depth, INFINITE)?;
     // A limit passed during phase 2 leaves the sizes it memoised unreliable.
     if let Some(reason) = graph.space.exceeded() {
         return Ok((Outcome::Stopped(reason), graph.space.finish()));
     }
-    if size.is_none() {
+    if size == INFINITE {
         return Ok((Outcome::Unsolvable, graph.space.finish()));
     }
     let policy = sizer.build(&graph, 0, depth);
@@ -305,62 +306,152 @@ pub(super) fn search(
 /// made the state's representative from the real state the node stands for.
 type Place = (usize, u32, Option<Relabelling>);
 
-/// Phase 2: least tree size under a depth bound, memoised on (state, bound).
+/// What phase 2 knows of the least size of a policy from a state under a depth bound.
+#[derive(Copy, Clone, Debug)]
+struct Known {
+    /// The least size when `choice` is set (or [`INFINITE`]: no policy of that depth
+    /// exists); otherwise a lower bound on it.
+    size: u32,
+    /// The AND node (in the size phase's order) of the least size, once it is known.
+    choice: Option<usize>,
+}
+
+impl Known {
+    fn is_exact(&self) -> bool {
+        self.choice.is_some() || self.size == INFINITE
+    }
+}
+
+/// Phase 2: least tree size under a depth bound, a depth-first branch and bound memoised on
+/// (state, bound).
+///
+/// `size(state, bound, cap)` only has to find the least size when it is below `cap` (the
+/// caller has a policy, or a sibling's share of one, at least as good otherwise); beyond it,
+/// a lower bound is enough. Lower bounds come from what a policy must contain: nothing at a
+/// goal, at least one node per level of the depth values of phase 1 (lower bounds on the
+/// depth) elsewhere, and the bounds an earlier call left in the memo. An AND node is
+/// skipped as soon as one plus the bounds of its outcomes reaches the cap, and each outcome
+/// is searched with the cap its siblings' bounds leave it.
+///
+/// # Why the policy is the same as without the bounds
+///
+/// Without them (`PlannerConfig::with_size_bounds(false)`) every call has an infinite cap
+/// and an AND node is only cut once the exact sizes of some of its outcomes reach the best
+/// found so far. Either way the choice at a state is the first AND node, in the phase's
+/// order, of least size: an AND node is skipped only when its size is at least the cap, and
+/// the cap is the least of the caller's cap and the best size found so far. If the least
+/// size `t` is below the caller's cap, every AND node before the first one of size `t` has a
+/// larger size, so the cap is above `t` when that node is reached, it is searched to its
+/// exact size, and no later one, of size at least `t`, replaces it. If it is not, the call
+/// reports a lower bound of at least the cap, which the caller treats as too large. An exact
+/// entry of the memo is thus the least size and its first AND node whatever cap computed
+/// it, and the policy read back from exact entries is the one the unbounded search builds.
+/// No policy of depth `bound` at a state means none of any smaller depth either: the state's
+/// depth value rises to `bound + 1`, a lower bound for every later call.
 struct Sizer {
-    /// (state, bound) → the least size and the AND node achieving it, or `None` if no policy
-    /// of that depth exists.
-    memo: FxHashMap<(usize, u32), Option<(u32, usize)>>,
+    /// (state, bound) → what is known of the least size.
+    memo: FxHashMap<(usize, u32), Known>,
+    /// Whether lower bounds cap the search (see [`PlannerConfig::with_size_bounds`]).
+    bounds: bool,
 }
 
 impl Sizer {
+    /// A lower bound on the least size from `state` under `bound`, without searching:
+    /// [`INFINITE`] when phase 1 or an earlier call showed there is no policy.
+    fn lower_bound(&self, graph: &Graph<'_>, state: usize, bound: u32) -> u32 {
+        if graph.space_is_goal(state) {
+            return 0;
+        }
+        if bound == 0 || graph.value[state] > bound {
+            return INFINITE;
+        }
+        if !self.bounds {
+            return 0;
+        }
+        let known = self.memo.get(&(state, bound)).map_or(0, |known| known.size);
+        known.max(graph.value[state]).max(1)
+    }
+
+    /// The least size of a policy from `state` of depth at most `bound` if it is below
+    /// `cap`, else a lower bound on it of at least `cap` ([`INFINITE`]: no such policy, or a
+    /// limit stopped the search).
     fn size(
         &mut self,
         graph: &mut Graph<'_>,
         state: usize,
         bound: u32,
-    ) -> Result<Option<u32>, SearchError> {
+        cap: u32,
+    ) -> Result<u32, SearchError> {
         if graph.space.is_goal(state)? {
-            return Ok(Some(0));
+            return Ok(0);
         }
         if bound == 0 || graph.value[state] > bound || graph.space.exceeded().is_some() {
-            return Ok(None);
+            return Ok(INFINITE);
         }
         if let Some(known) = self.memo.get(&(state, bound)) {
-            return Ok(known.map(|(size, _)| size));
+            if known.is_exact() || known.size >= cap {
+                return Ok(known.size);
+            }
+        }
+        let cap = if self.bounds { cap } else { INFINITE };
+        let floor = self.lower_bound(graph, state, bound);
+        if floor >= cap {
+            return Ok(floor);
         }
         graph.expand(state)?;
         if graph.space.exceeded().is_some() {
-            return Ok(None);
+            return Ok(INFINITE);
         }
         let mut ands = graph.ands[state].clone().unwrap_or_default();
         // Non-branching actions first (a stable sort keeps the task's order within each kind);
         // `build` sorts the same way to read the choice back.
         ands.sort_by_key(|and| and.outcomes.len() > 1);
         let mut best: Option<(u32, usize)> = None;
+        // The least lower bound of the AND nodes skipped or cut, none of which is below the
+        // cap they were measured against.
+        let mut least_skipped = INFINITE;
+        let mut bounds = Vec::new();
         'actions: for (i, and) in ands.iter().enumerate() {
-            if and
-                .outcomes
-                .iter()
-                .any(|&(_, o)| graph.value[o] > bound - 1)
-            {
+            let limit = best.map_or(cap, |(b, _)| b.min(cap));
+            bounds.clear();
+            bounds.extend(
+                and.outcomes
+                    .iter()
+                    .map(|&(_, o)| self.lower_bound(graph, o, bound - 1)),
+            );
+            // One node here plus, for each outcome, its exact size once searched and its
+            // lower bound before.
+            let mut total = bounds.iter().fold(1u32, |t, &b| t.saturating_add(b));
+            if total >= limit {
+                least_skipped = least_skipped.min(total);
                 continue;
             }
-            let mut total = 1u32;
-            for &(_, o) in &and.outcomes {
-                match self.size(graph, o, bound - 1)? {
-                    Some(s) => total = total.saturating_add(s),
-                    None => continue 'actions,
-                }
-                if best.is_some_and(|(b, _)| total >= b) {
+            for (k, &(_, o)) in and.outcomes.iter().enumerate() {
+                let others = total - bounds[k];
+                let found = self.size(graph, o, bound - 1, limit.saturating_sub(others))?;
+                total = others.saturating_add(found);
+                if total >= limit {
+                    least_skipped = least_skipped.min(total);
                     continue 'actions;
                 }
             }
-            if best.is_none_or(|(b, _)| total < b) {
-                best = Some((total, i));
-            }
+            best = Some((total, i));
         }
-        self.memo.insert((state, bound), best);
-        Ok(best.map(|(size, _)| size))
+        let known = match best {
+            Some((size, choice)) => Known {
+                size,
+                choice: Some(choice),
+            },
+            None => Known {
+                size: least_skipped.max(floor),
+                choice: None,
+            },
+        };
+        if known.size == INFINITE && graph.space.exceeded().is_none() {
+            graph.value[state] = graph.value[state].max(bound + 1);
+        }
+        self.memo.insert((state, bound), known);
+        Ok(known.size)
     }
 
     fn build(&self, graph: &Graph<'_>, root: usize, depth: u32) -> Policy {
@@ -390,7 +481,7 @@ impl Sizer {
         if let Some(&id) = ids.get(&place) {
             return Some(id);
         }
-        let (_, choice) = self.memo.get(&(state, bound)).copied().flatten()?;
+        let choice = self.memo.get(&(state, bound))?.choice?;
         let mut ands = graph.ands[state].clone()?;
         ands.sort_by_key(|and| and.outcomes.len() > 1);
         let and = ands[choice].clone();

@@ -254,6 +254,8 @@ pub struct PlannerConfig {
     no_relaxation: bool,
     /// Whether AO*'s memo of proven-unsolvable states is off.
     no_unsolvable_memo: bool,
+    /// Whether AO*'s size phase searches without size bounds.
+    no_size_bounds: bool,
 }
 
 impl PlannerConfig {
@@ -363,6 +365,25 @@ impl PlannerConfig {
     pub fn with_unsolvable_memo(mut self, on: bool) -> Self {
         self.no_unsolvable_memo = !on;
         self
+    }
+
+    /// Whether AO*'s size phase (the smallest policy of the least depth) is a branch and
+    /// bound over lower bounds on sizes (on by default): a state's search stops as soon as
+    /// its policy could not beat the one its caller has, and the lower bounds (one node per
+    /// level of depth still needed, what earlier searches of a state showed) skip actions
+    /// before their outcomes are expanded. It changes no outcome and no policy: the first
+    /// action of least size is chosen at every node either way (see the proof in the size
+    /// phase of [`Planner::aostar`]'s module).
+    #[must_use]
+    pub fn with_size_bounds(mut self, on: bool) -> Self {
+        self.no_size_bounds = !on;
+        self
+    }
+
+    /// Whether AO*'s size phase is bounded by lower bounds on sizes.
+    #[must_use]
+    pub fn size_bounds(&self) -> bool {
+        !self.no_size_bounds
     }
 
     /// Whether the relaxation is on.

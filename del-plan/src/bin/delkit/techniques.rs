@@ -14,6 +14,10 @@ pub struct Techniques {
     /// AO* keeps no memo of the states it has proved unsolvable.
     #[arg(long)]
     pub no_unsolvable_memo: bool,
+    /// AO*'s size phase searches without lower bounds on sizes (the same policy, for
+    /// measuring what they save).
+    #[arg(long)]
+    pub no_size_bounds: bool,
     /// No symmetry reduction: every state is its own representative (the outcome and the
     /// plan's length, depth and size are the same; for measuring what it saves). By default
     /// it is on for bfs, astar and greedy and off for aostar.
@@ -30,7 +34,8 @@ impl Techniques {
     pub fn apply(self, config: PlannerConfig) -> PlannerConfig {
         let config = config
             .with_relaxation(!self.no_relaxation)
-            .with_unsolvable_memo(!self.no_unsolvable_memo);
+            .with_unsolvable_memo(!self.no_unsolvable_memo)
+            .with_size_bounds(!self.no_size_bounds);
         if self.symmetry || self.no_symmetry {
             config.with_symmetry(self.symmetry)
         } else {
