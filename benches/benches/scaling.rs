@@ -33,11 +33,13 @@ fn task(bays: usize, scouts: usize, carriers: usize) -> GroundTask {
 fn configs() -> Vec<(&'static str, PlannerConfig)> {
     let off = PlannerConfig::new()
         .with_relaxation(false)
-        .with_unsolvable_memo(false);
+        .with_unsolvable_memo(false)
+        .with_size_bounds(false);
     vec![
         ("all_off", off),
         ("relaxation", off.with_relaxation(true)),
         ("unsolvable_memo", off.with_unsolvable_memo(true)),
+        ("size_bounds", off.with_size_bounds(true)),
         ("all_on", PlannerConfig::new()),
     ]
 }

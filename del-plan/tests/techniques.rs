@@ -13,12 +13,17 @@ use proptest::prelude::*;
 
 /// Every technique on (the default), every one off, and each one off alone.
 fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
-    let off = base.with_relaxation(false).with_unsolvable_memo(false);
+    let off = base
+        .with_relaxation(false)
+        .with_unsolvable_memo(false)
+        .with_size_bounds(false);
     vec![
         ("all on", base),
         ("all off", off),
         ("relaxation alone", off.with_relaxation(true)),
         ("memo alone", off.with_unsolvable_memo(true)),
+        ("size bounds alone", off.with_size_bounds(true)),
+        ("all but size bounds", base.with_size_bounds(false)),
     ]
 }
 

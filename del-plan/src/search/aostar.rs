@@ -33,6 +33,7 @@ use crate::ground_task::GroundTask;
 use crate::policy::{Branch, Policy, PolicyNode};
 use del_core::EventId;
 use rustc_hash::FxHashMap;
+use std::collections::VecDeque;
 use std::sync::Arc;
 
 const INFINITE: u32 = u32::MAX;
@@ -62,6 +63,19 @@ struct Graph<'t> {
     parents: Vec<Vec<usize>>,
     /// The states proved unsolvable, for good.
     unsolvable: UnsolvableMemo,
+    /// The expanded states of infinite value not proved unsolvable, as the last revision
+    /// left them (each is revised again, as the cap on finite values grows).
+    infinite: Vec<usize>,
+    /// Which states are queued for revision: all false between revisions (kept so that a
+    /// revision costs what it revises, not the size of the graph).
+    queued: Vec<bool>,
+    /// The revision queue's buffer.
+    queue: VecDeque<usize>,
+    /// The walk of [`tips`](Self::tips) that last met each state (a walk's number, so that
+    /// no array is cleared per walk).
+    seen: Vec<u32>,
+    /// The number of the last walk of [`tips`](Self::tips).
+    walks: u32,
 }
 
 impl<'t> Graph<'t> {
@@ -73,6 +87,8 @@ impl<'t> Graph<'t> {
             self.ands.push(None);
             self.best.push(None);
             self.parents.push(Vec::new());
+            self.queued.push(false);
+            self.seen.push(0);
         }
         Ok(())
     }
@@ -143,8 +159,11 @@ impl<'t> Graph<'t> {
     /// only rise, so the order of recomputation does not change where they end.
     fn revise(&mut self, expanded_now: &[usize]) -> Result<(), SearchError> {
         let cap = u32::try_from(self.space.len()).unwrap_or(INFINITE - 1) + 1;
-        let mut queued = vec![false; self.value.len()];
-        let mut queue: std::collections::VecDeque<usize> = std::collections::VecDeque::new();
+        let mut queued = std::mem::take(&mut self.queued);
+        let mut queue = std::mem::take(&mut self.queue);
+        // The states that may be infinite when the revision ends: those that were, and those
+        // it makes so.
+        let mut infinite = std::mem::take(&mut self.infinite);
         // A state proved unsolvable is infinite for good: its parents are revised once, and
         // it never is again.
         for proved in self.unsolvable.take_new() {
@@ -156,13 +175,7 @@ impl<'t> Graph<'t> {
                 }
             }
         }
-        let unsolvable = &self.unsolvable;
-        let infinite = self
-            .expanded
-            .iter()
-            .copied()
-            .filter(|&s| self.value[s] == INFINITE && !unsolvable.is_proved(s));
-        for state in expanded_now.iter().copied().chain(infinite) {
+        for &state in expanded_now.iter().chain(&infinite) {
             if !std::mem::replace(&mut queued[state], true) {
                 queue.push_back(state);
             }
@@ -178,6 +191,9 @@ impl<'t> Graph<'t> {
             self.best[state] = choice;
             if v != self.value[state] {
                 self.value[state] = v;
+                if v == INFINITE {
+                    infinite.push(state);
+                }
                 for &parent in &self.parents[state] {
                     if !std::mem::replace(&mut queued[parent], true) {
                         queue.push_back(parent);
@@ -185,6 +201,23 @@ impl<'t> Graph<'t> {
                 }
             }
         }
+        infinite.retain(|&s| self.value[s] == INFINITE && !self.unsolvable.is_proved(s));
+        infinite.sort_unstable();
+        infinite.dedup();
+        self.infinite = infinite;
+        self.queued = queued;
+        self.queue = queue;
+        debug_assert_eq!(
+            self.infinite,
+            {
+                let mut all: Vec<usize> = (self.expanded.iter().copied())
+                    .filter(|&s| self.value[s] == INFINITE && !self.unsolvable.is_proved(s))
+                    .collect();
+                all.sort_unstable();
+                all
+            },
+            "the list of infinite states is what a scan would find"
+        );
         // What a full sweep over the expanded states would find: nothing left to change.
         // (Goal states are never expanded.)
         debug_assert!(
@@ -216,10 +249,13 @@ impl<'t> Graph<'t> {
     /// The unexpanded states of the best partial solution graph.
     fn tips(&mut self) -> Result<Vec<usize>, SearchError> {
         let mut tips = Vec::new();
-        let mut seen = vec![false; self.value.len()];
+        self.walks += 1;
+        let walk = self.walks;
         let mut stack = vec![0usize];
         while let Some(state) = stack.pop() {
-            if std::mem::replace(&mut seen[state], true) || self.space.is_goal(state)? {
+            if std::mem::replace(&mut self.seen[state], walk) == walk
+                || self.space.is_goal(state)?
+            {
                 continue;
             }
             let Some(ands) = &self.ands[state] else {
@@ -253,6 +289,11 @@ pub(super) fn search(
         expanded: Vec::new(),
         parents: Vec::new(),
         unsolvable: UnsolvableMemo::new(config.unsolvable_memo()),
+        infinite: Vec::new(),
+        queued: Vec::new(),
+        queue: VecDeque::new(),
+        seen: Vec::new(),
+        walks: 0,
     };
     if let Some(reason) = graph.space.exceeded() {
         return Ok((Outcome::Stopped(reason), graph.space.finish()));

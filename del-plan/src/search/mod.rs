@@ -372,8 +372,8 @@ impl PlannerConfig {
     /// its policy could not beat the one its caller has, and the lower bounds (one node per
     /// level of depth still needed, what earlier searches of a state showed) skip actions
     /// before their outcomes are expanded. It changes no outcome and no policy: the first
-    /// action of least size is chosen at every node either way (see the proof in the size
-    /// phase of [`Planner::aostar`]'s module).
+    /// action of least size is chosen at every node either way (the proof is in the
+    /// documentation of AO*'s size phase, `search/aostar.rs`).
     #[must_use]
     pub fn with_size_bounds(mut self, on: bool) -> Self {
         self.no_size_bounds = !on;

@@ -441,9 +441,15 @@ pub struct StateSpace<'t> {
     /// The relabelling that made each state's stored representative when it was first met,
     /// from the real successor of the state it was first met from (`None`: the identity).
     relabelled: Vec<Option<Relabelling>>,
+    /// The calls of [`exceeded`](Self::exceeded) left before it reads the clock again.
+    clock_countdown: usize,
     /// The statistics so far.
     pub stats: Stats,
 }
+
+/// How many actions an expansion applies, and how many times [`StateSpace::exceeded`] is
+/// asked, between two readings of the clock for the time limit.
+const CLOCK_EVERY: usize = 16;
 
 impl<'t> StateSpace<'t> {
     /// A state space whose state 0 is the task's initial state.
@@ -477,6 +483,7 @@ impl<'t> StateSpace<'t> {
             expansion: Expansion::default(),
             symmetry,
             relabelled: Vec::new(),
+            clock_countdown: 0,
             stats: Stats::default(),
         };
         space.intern(&task.initial);
@@ -704,8 +711,11 @@ impl<'t> StateSpace<'t> {
     /// its own cache), and [`intern_expansion`](Self::intern_expansion) then interns the
     /// results in order.
     ///
-    /// After each action the limits of `budget` are checked; once one is passed, the
-    /// remaining actions are not applied and `out.stopped` says which limit it was.
+    /// After each action the limits of `budget` are checked (the clock only every
+    /// [`CLOCK_EVERY`] actions and after the last: reading it costs as much as a small
+    /// action's update); once
+    /// one is passed, the remaining actions are not applied and `out.stopped` says which
+    /// limit it was.
     pub(super) fn compute(
         &self,
         id: usize,
@@ -731,12 +741,14 @@ impl<'t> StateSpace<'t> {
             Some(symmetry) => symmetry.symmetric_actions(at.model(), self.actions.len()),
             None => Vec::new(),
         };
-        for action in actions {
+        let last = actions.len().saturating_sub(1);
+        for (tried, action) in actions.enumerate() {
             if symmetric.get(action) == Some(&true) {
                 continue;
             }
             self.compute_one(&at, check_strictly, action, split, cache, out)?;
-            if let Some(reason) = self.over_budget(budget, out) {
+            let read_clock = tried % CLOCK_EVERY == CLOCK_EVERY - 1 || tried == last;
+            if let Some(reason) = self.over_budget(budget, read_clock, out) {
                 out.stopped = Some(reason);
                 break;
             }
@@ -744,9 +756,15 @@ impl<'t> StateSpace<'t> {
         Ok(())
     }
 
-    /// The limit of `budget` that the table with `pending` interned would pass, if any.
-    fn over_budget(&self, budget: Budget, pending: &mut Expansion) -> Option<StopReason> {
-        if let Some(limit) = self.config.time_limit() {
+    /// The limit of `budget` that the table with `pending` interned would pass, if any (the
+    /// time limit only with `read_clock`).
+    fn over_budget(
+        &self,
+        budget: Budget,
+        read_clock: bool,
+        pending: &mut Expansion,
+    ) -> Option<StopReason> {
+        if let Some(limit) = self.config.time_limit().filter(|_| read_clock) {
             if self.clock.elapsed() > limit {
                 return Some(StopReason::TimeLimit(limit));
             }
@@ -940,11 +958,19 @@ impl<'t> StateSpace<'t> {
     }
 
     /// The limit that has been passed, if any. Once one has, the search is stopped: every
-    /// later call returns the same reason.
+    /// later call returns the same reason. The clock is read at the first call and then
+    /// every [`CLOCK_EVERY`] calls (a search asks after every state it visits, and reading
+    /// the clock costs more than most visits); every expansion reads it too.
     pub fn exceeded(&mut self) -> Option<StopReason> {
         if self.stopped.is_none() {
+            let read_clock = self.clock_countdown == 0;
+            self.clock_countdown = if read_clock {
+                CLOCK_EVERY - 1
+            } else {
+                self.clock_countdown - 1
+            };
             self.stopped = self.over_stored_limits().or_else(|| {
-                let limit = self.config.time_limit()?;
+                let limit = self.config.time_limit().filter(|_| read_clock)?;
                 (self.clock.elapsed() > limit).then_some(StopReason::TimeLimit(limit))
             });
         }
