@@ -16,7 +16,8 @@ fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
     let off = base
         .with_relaxation(false)
         .with_unsolvable_memo(false)
-        .with_size_bounds(false);
+        .with_size_bounds(false)
+        .with_commutation(false);
     vec![
         ("all on", base),
         ("all off", off),
@@ -24,6 +25,7 @@ fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
         ("memo alone", off.with_unsolvable_memo(true)),
         ("size bounds alone", off.with_size_bounds(true)),
         ("all but size bounds", base.with_size_bounds(false)),
+        ("commutation alone", off.with_commutation(true)),
     ]
 }
 

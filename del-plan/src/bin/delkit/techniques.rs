@@ -18,6 +18,11 @@ pub struct Techniques {
     /// measuring what they save).
     #[arg(long)]
     pub no_size_bounds: bool,
+    /// bfs does not skip, at a state first reached by an action, the earlier actions that
+    /// commute with it on every state (the plan and the states met are the same; for
+    /// measuring the generations it saves).
+    #[arg(long)]
+    pub no_commutation: bool,
     /// No symmetry reduction: every state is its own representative (the outcome and the
     /// plan's length, depth and size are the same; for measuring what it saves). By default
     /// it is on for bfs, astar and greedy and off for aostar.
@@ -35,7 +40,8 @@ impl Techniques {
         let config = config
             .with_relaxation(!self.no_relaxation)
             .with_unsolvable_memo(!self.no_unsolvable_memo)
-            .with_size_bounds(!self.no_size_bounds);
+            .with_size_bounds(!self.no_size_bounds)
+            .with_commutation(!self.no_commutation);
         if self.symmetry || self.no_symmetry {
             config.with_symmetry(self.symmetry)
         } else {
