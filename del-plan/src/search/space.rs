@@ -1004,7 +1004,7 @@ impl<'t> StateSpace<'t> {
 
     /// The limit that has been passed, if any. Once one has, the search is stopped: every
     /// later call returns the same reason. The clock is read at the first call and then
-    /// every [`CLOCK_EVERY`] calls (a search asks after every state it visits, and reading
+    /// every 16 calls (a search asks after every state it visits, and reading
     /// the clock costs more than most visits); every expansion reads it too.
     pub fn exceeded(&mut self) -> Option<StopReason> {
         if self.stopped.is_none() {
