@@ -17,7 +17,8 @@ fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
         .with_relaxation(false)
         .with_unsolvable_memo(false)
         .with_size_bounds(false)
-        .with_commutation(false);
+        .with_commutation(false)
+        .with_depth_bound(false);
     vec![
         ("all on", base),
         ("all off", off),
@@ -26,6 +27,7 @@ fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
         ("size bounds alone", off.with_size_bounds(true)),
         ("all but size bounds", base.with_size_bounds(false)),
         ("commutation alone", off.with_commutation(true)),
+        ("depth bound alone", off.with_depth_bound(true)),
     ]
 }
 
