@@ -172,8 +172,8 @@ impl<'t> Graph<'t> {
         let cap = u32::try_from(self.space.len()).unwrap_or(INFINITE - 1) + 1;
         let mut queued = std::mem::take(&mut self.queued);
         let mut queue = std::mem::take(&mut self.queue);
-        // The states that may be infinite when the revision ends: those that were, and those
-        // it makes so.
+        // The states that may be infinite when the revision ends: those that were, those it
+        // makes so, and those just expanded.
         let mut infinite = std::mem::take(&mut self.infinite);
         // A state proved unsolvable is infinite for good: its parents are revised once, and
         // it never is again.
@@ -212,6 +212,9 @@ impl<'t> Graph<'t> {
                 }
             }
         }
+        // A state may also have been infinite from the start (the depth bound's value) and be
+        // expanded only now.
+        infinite.extend_from_slice(expanded_now);
         infinite.retain(|&s| self.value[s] == INFINITE && !self.unsolvable.is_proved(s));
         infinite.sort_unstable();
         infinite.dedup();
