@@ -113,23 +113,22 @@ pub fn python_shape(shape: &[usize]) -> String {
 
 /// A new read-only numpy array of `shape` holding `values` (row-major): the vector becomes
 /// the array's buffer (numpy's data pointer is the vector's memory, owned by the array from
-/// then on), so nothing is copied. Producers build `values` in its final type and order in
-/// one pass (`MuResult::to_bools`, `stages_with`), so there is no intermediate array either.
+/// then on), and the shaped array is a view of it, so nothing is copied. Producers build
+/// `values` in its final type and order (del-mu's evaluator makes a result's arrays so), so
+/// there is no pass here either.
 pub fn to_numpy<'py, T: Element>(
     py: Python<'py>,
     values: Vec<T>,
     shape: &[usize],
-) -> Result<Bound<'py, PyAny>> {
+) -> Result<Bound<'py, PyArrayDyn<T>>> {
     let flat = PyArray1::from_vec(py, values);
-    let shaped = flat
-        .reshape(shape.to_vec())
-        .map_err(|e| Error::Value(format!("array of shape {shape:?}: {e}")))?;
     // Results are shared by every access to the attribute: a caller that wants to change one
-    // copies it first, and so cannot change what the next caller reads.
-    shaped
-        .call_method1("setflags", (false,))
+    // copies it first, and so cannot change what the next caller reads. The buffer itself is
+    // made read-only, so that the view (and any other view of it) is too.
+    flat.call_method1("setflags", (false,))
         .map_err(|e| Error::Value(e.to_string()))?;
-    Ok(shaped.into_any())
+    flat.reshape(shape.to_vec())
+        .map_err(|e| Error::Value(format!("array of shape {shape:?}: {e}")))
 }
 
 /// A new writable numpy array (a copy the caller owns).

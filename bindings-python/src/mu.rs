@@ -8,8 +8,8 @@ use crate::state::State;
 use crate::steps::type_name;
 use del_core::KripkeModel;
 use del_mu::{Config, Connectivity, Domain, Evaluator, FixedPointKind, GridLayer, MuFormula};
+use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyString};
 use std::sync::Arc;
 
@@ -238,12 +238,8 @@ fn evaluate_with(
     reference: bool,
 ) -> Result<MuResult> {
     let request = request(formula, atoms, state, epistemic, connectivity)?;
-    let inner = detached(py, move || compute(request, reference))?;
-    Ok(MuResult {
-        inner,
-        region: PyOnceLock::new(),
-        stage: PyOnceLock::new(),
-    })
+    let result = detached(py, move || compute(request, reference))?;
+    MuResult::new(py, result)
 }
 
 /// Evaluates a μ-calculus `formula` (e.g. `mu Z. dock | (free | bay & kopen) & <>Z`) at every
@@ -319,60 +315,94 @@ pub fn _time_rust_evaluate(
 /// iteration at which it entered a least fixed point), and routes by decreasing stage.
 #[pyclass(module = "delkit.mu", frozen)]
 pub struct MuResult {
-    inner: del_mu::MuResult,
-    /// The arrays, made on first access and shared by every later one.
-    region: PyOnceLock<Py<PyAny>>,
-    stage: PyOnceLock<Py<PyAny>>,
+    /// Everything of the result but its arrays.
+    rest: del_mu::MuResult<(), ()>,
+    /// The result's arrays as numpy arrays of shape (worlds, height, width), read-only: their
+    /// buffers are the vectors the evaluator made, handed over without a copy. Queries that
+    /// need them (`count`, `route`) borrow them back.
+    region: Py<PyArrayDyn<bool>>,
+    stage: Py<PyArrayDyn<i32>>,
 }
 
 impl std::fmt::Debug for MuResult {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("MuResult")
-            .field("inner", &self.inner)
+            .field("rest", &self.rest)
             .finish_non_exhaustive()
     }
+}
+
+impl MuResult {
+    /// The Python result of `result`: its arrays become numpy arrays as they are (no pass, no
+    /// copy; a few Python calls whatever the grid's size).
+    fn new(py: Python<'_>, result: del_mu::MuResult) -> Result<Self> {
+        let shape = [result.num_worlds(), result.height(), result.width()];
+        let (rest, region, stage) = result.into_arrays();
+        Ok(Self {
+            rest,
+            region: arrays::to_numpy(py, region, &shape)?.unbind(),
+            stage: arrays::to_numpy(py, stage, &shape)?.unbind(),
+        })
+    }
+
+    /// `query` over the result with its arrays borrowed back from numpy.
+    fn with_arrays<T>(
+        &self,
+        py: Python<'_>,
+        query: impl FnOnce(&del_mu::MuResult<&[bool], &[i32]>) -> T,
+    ) -> Result<T> {
+        let region = self.region.bind(py).try_readonly().map_err(borrow_error)?;
+        let stage = self.stage.bind(py).try_readonly().map_err(borrow_error)?;
+        let region = region.as_slice().map_err(|e| Error::Value(e.to_string()))?;
+        let stage = stage.as_slice().map_err(|e| Error::Value(e.to_string()))?;
+        let result = self.rest.clone().with_arrays(region, stage)?;
+        Ok(query(&result))
+    }
+
+    fn check_world(&self, world: usize) -> Result<()> {
+        if world < self.rest.num_worlds() {
+            Ok(())
+        } else {
+            Err(Error::Value(format!(
+                "world: {world} out of range (the result has {} worlds)",
+                self.rest.num_worlds()
+            )))
+        }
+    }
+}
+
+/// The arrays are created read-only and never borrowed mutably, so this is not expected; it
+/// is an error rather than a panic all the same.
+fn borrow_error(e: numpy::BorrowError) -> Error {
+    Error::Value(format!("the result's arrays cannot be read: {e}"))
 }
 
 #[pymethods]
 impl MuResult {
     /// Where the formula holds: a read-only bool array of shape (worlds, height, width).
     #[getter]
-    fn region(&self, py: Python<'_>) -> Result<Py<PyAny>> {
-        let array = self.region.get_or_try_init(py, || {
-            let inner = &self.inner;
-            let cells = detached(py, || Ok(inner.to_bools()))?;
-            arrays::to_numpy(py, cells, &self.shape()).map(Bound::unbind)
-        })?;
-        Ok(array.clone_ref(py))
+    fn region(&self, py: Python<'_>) -> Py<PyArrayDyn<bool>> {
+        self.region.clone_ref(py)
     }
 
     /// Each cell's stage, a read-only int32 array of shape (worlds, height, width); −1 where
     /// a cell has none (outside the region of a μ, inside that of a ν, everywhere when the
     /// formula is not a fixed point).
     #[getter]
-    fn stage(&self, py: Python<'_>) -> Result<Py<PyAny>> {
-        let array = self.stage.get_or_try_init(py, || {
-            let inner = &self.inner;
-            // 0 (no stage) becomes −1 and every other stage keeps its value. Stages are at
-            // most the number of cells, below 2^31.
-            let stages = detached(py, || {
-                Ok(inner.stages_with(|s| (s as i32) | -i32::from(s == 0)))
-            })?;
-            arrays::to_numpy(py, stages, &self.shape()).map(Bound::unbind)
-        })?;
-        Ok(array.clone_ref(py))
+    fn stage(&self, py: Python<'_>) -> Py<PyArrayDyn<i32>> {
+        self.stage.clone_ref(py)
     }
 
     /// The iteration count of the root fixed point (its largest stage; 0 without one).
     #[getter]
     fn iterations(&self) -> usize {
-        self.inner.iterations()
+        self.rest.iterations()
     }
 
     /// `"mu"`, `"nu"`, or None when the root is not a fixed point.
     #[getter]
     fn kind(&self) -> Option<&'static str> {
-        match self.inner.kind() {
+        match self.rest.kind() {
             Some(FixedPointKind::Least) => Some("mu"),
             Some(FixedPointKind::Greatest) => Some("nu"),
             _ => None,
@@ -382,12 +412,12 @@ impl MuResult {
     /// The designated worlds of the state (every world without one), by index.
     #[getter]
     fn designated(&self) -> Vec<usize> {
-        self.inner.designated().iter().map(|w| w.index()).collect()
+        self.rest.designated().iter().map(|w| w.index()).collect()
     }
 
     /// The cells where the formula holds at every designated world: bool (height, width).
     fn designated_region<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyAny>> {
-        let layer = self.inner.designated_region();
+        let layer = self.with_arrays(py, |r| r.designated_region())?;
         let (w, h) = (layer.width(), layer.height());
         let values: Vec<bool> = (0..h)
             .flat_map(|y| (0..w).map(move |x| (x, y)))
@@ -397,58 +427,42 @@ impl MuResult {
     }
 
     /// The number of cells of the region at `world`.
-    fn count(&self, world: usize) -> Result<usize> {
+    fn count(&self, py: Python<'_>, world: usize) -> Result<usize> {
         self.check_world(world)?;
-        Ok(self.inner.count(world))
+        self.with_arrays(py, |r| r.count(world))
     }
 
     /// A witness route from `cell` = (x, y) at `world`, by decreasing stage to a cell of stage
     /// 1: for μZ. (target ∨ (safe ∧ ◇Z)) a shortest path through safe cells to the target.
     /// Returns the cells visited, `cell` first.
-    fn route(&self, world: usize, cell: (usize, usize)) -> Result<Vec<(usize, usize)>> {
+    fn route(
+        &self,
+        py: Python<'_>,
+        world: usize,
+        cell: (usize, usize),
+    ) -> Result<Vec<(usize, usize)>> {
         self.check_world(world)?;
         let (x, y) = cell;
-        if x >= self.inner.width() || y >= self.inner.height() {
+        if x >= self.rest.width() || y >= self.rest.height() {
             return Err(Error::Value(format!(
                 "cell: ({x}, {y}) is outside the {} x {} grid (cells are (x, y), x the column)",
-                self.inner.width(),
-                self.inner.height()
+                self.rest.width(),
+                self.rest.height()
             )));
         }
-        Ok(self.inner.route(world, x, y)?)
+        Ok(self.with_arrays(py, |r| r.route(world, x, y))??)
     }
 
-    fn __repr__(&self) -> String {
-        let counts: Vec<usize> = (0..self.inner.num_worlds())
-            .map(|w| self.inner.count(w))
-            .collect();
-        format!(
+    fn __repr__(&self, py: Python<'_>) -> Result<String> {
+        let counts: Vec<usize> = self.with_arrays(py, |r| {
+            (0..r.num_worlds()).map(|w| r.count(w)).collect()
+        })?;
+        Ok(format!(
             "MuResult(worlds={}, height={}, width={}, iterations={}, cells={counts:?})",
-            self.inner.num_worlds(),
-            self.inner.height(),
-            self.inner.width(),
-            self.inner.iterations()
-        )
-    }
-}
-
-impl MuResult {
-    fn shape(&self) -> [usize; 3] {
-        [
-            self.inner.num_worlds(),
-            self.inner.height(),
-            self.inner.width(),
-        ]
-    }
-
-    fn check_world(&self, world: usize) -> Result<()> {
-        if world < self.inner.num_worlds() {
-            Ok(())
-        } else {
-            Err(Error::Value(format!(
-                "world: {world} out of range (the result has {} worlds)",
-                self.inner.num_worlds()
-            )))
-        }
+            self.rest.num_worlds(),
+            self.rest.height(),
+            self.rest.width(),
+            self.rest.iterations()
+        ))
     }
 }

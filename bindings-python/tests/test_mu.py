@@ -2,6 +2,8 @@
 random floors, routes follow decreasing stages, and the report's route appears exactly when
 the carrier knows its bay is open."""
 
+import gc
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -28,6 +30,27 @@ def test_results_are_read_only():
     with pytest.raises(ValueError):
         r.region[0, 0, 0] = False
     assert r.region is r.region  # the same array each time, hence read-only
+    # The arrays are views of buffers that were the evaluator's vectors (handed over without a
+    # copy); the buffers are read-only too, so no view of them can change what `route` reads.
+    for array in (r.region, r.stage):
+        assert array.base is not None and not array.base.flags.writeable
+        with pytest.raises(ValueError):
+            array.base[0] = array.base[0]
+
+
+def test_arrays_outlive_their_result():
+    dock = np.zeros((3, 40), bool)
+    dock[0, 0] = True
+    r = delkit.mu.evaluate(REACH, {"dock": dock, "safe": np.ones((3, 40), bool)})
+    region, stage = r.region, r.stage
+    expected = stage.copy()
+    del r
+    gc.collect()
+    # Buffers of the same size made now must not land in the arrays' memory.
+    for _ in range(3):
+        delkit.mu.evaluate(REACH, {"dock": dock, "safe": np.ones((3, 40), bool)}).stage
+    assert np.array_equal(stage, expected) and region.all()
+    assert stage[0, 2, 39] == 1 + 2 + 39
 
 
 def assert_same(fast, slow):

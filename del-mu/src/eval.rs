@@ -24,7 +24,7 @@ use crate::error::MuError;
 use crate::grid::Connectivity;
 use crate::lower::{lower, Ir, WorldRelation};
 use crate::planes::{Layout, Planes};
-use crate::reach::reach;
+use crate::reach::{reach, ReachOut};
 use crate::result::{FixedPointKind, MuResult};
 use crate::syntax::MuFormula;
 use std::rc::Rc;
@@ -133,28 +133,48 @@ impl Evaluator {
         fold_closed(&mut root, true, &mut arena, &ctx);
         // Stages belong to a fixed point at the root of the formula as written (a negated μ
         // lowers to a complemented μ too, but reports no stages).
+        // The result's arrays are made here, in their final order and encoding (unpadded,
+        // bool and int32 with −1 for no stage), so that a caller hands them on as they are.
         let (region, stages, iterations) = match &root {
             Ir::Mu { var, body, .. } | Ir::CoMu { var, body, .. } if formula.is_fixed_point() => {
-                let mut stages = vec![0u32; layout.total_bits()];
+                let complemented = matches!(root, Ir::CoMu { .. });
                 let mut solver = Solver::new(body, Some(*var), &[*var], &mut arena, &ctx);
                 let kernel = (!self.config.generic_only)
                     .then(|| solver.as_reach(*var))
                     .flatten();
-                let iterations = match kernel {
+                match kernel {
+                    // The kernel writes both arrays as it reaches cells: no pass after it.
                     Some((target, safe)) => {
-                        reach(&ctx, &target, &safe, &mut arena[*var], &mut stages)
+                        let mut region = vec![false; layout.cells()];
+                        let mut stages = vec![-1; layout.cells()];
+                        let out = ReachOut {
+                            region: &mut region,
+                            stages: &mut stages,
+                        };
+                        let iterations = reach(&ctx, &target, &safe, &mut arena[*var], out);
+                        if complemented {
+                            region.iter_mut().for_each(|cell| *cell = !*cell);
+                        }
+                        (region, stages, iterations)
                     }
-                    None => solver.run(&[], &mut arena, &ctx, Some(&mut stages)).1,
-                };
-                let value = std::mem::replace(&mut arena[*var], Planes::empty(&layout));
-                let region = if matches!(root, Ir::CoMu { .. }) {
-                    value.complement_within(&ctx.interior)
-                } else {
-                    value
-                };
-                (region, stages, iterations)
+                    None => {
+                        let mut padded = vec![0u32; layout.total_bits()];
+                        let iterations = solver.run(&[], &mut arena, &ctx, Some(&mut padded)).1;
+                        let value = std::mem::replace(&mut arena[*var], Planes::empty(&layout));
+                        let region = if complemented {
+                            value.complement_within(&ctx.interior)
+                        } else {
+                            value
+                        };
+                        let stages = layout.unpad_stages(&padded);
+                        (region.to_bools(&layout), stages, iterations)
+                    }
+                }
             }
-            other => (evaluate_ir(other, &mut arena, &ctx), Vec::new(), 0),
+            other => {
+                let region = evaluate_ir(other, &mut arena, &ctx);
+                (region.to_bools(&layout), vec![-1; layout.cells()], 0)
+            }
         };
         let kind = match formula {
             MuFormula::Mu(..) => Some(FixedPointKind::Least),
@@ -178,6 +198,8 @@ pub(crate) struct Ctx {
     pub(crate) layout: Layout,
     pub(crate) interior: Rc<Planes>,
     pub(crate) offsets: Vec<isize>,
+    /// The same moves in the unpadded order of the result's arrays.
+    pub(crate) unpadded_offsets: Vec<isize>,
     /// Interior cells with no grid neighbour, where □ holds vacuously (none unless the grid
     /// has a single cell).
     square_vacuous: Option<Planes>,
@@ -192,12 +214,14 @@ impl Ctx {
         relations: Vec<WorldRelation>,
     ) -> Self {
         let offsets = layout.offsets(connectivity);
+        let unpadded_offsets = layout.unpadded_offsets(connectivity);
         // Every cell of a grid of two or more cells has a neighbour in both connectivities.
         let square_vacuous = (layout.width * layout.height == 1).then(|| interior.as_ref().clone());
         Self {
             layout,
             interior,
             offsets,
+            unpadded_offsets,
             square_vacuous,
             relations,
         }

@@ -48,10 +48,56 @@ impl Layout {
             .collect()
     }
 
+    /// The index offsets of the moves in the unpadded order of a result's arrays
+    /// (`world · width · height + y · width + x`), in the order of [`Connectivity::moves`].
+    pub fn unpadded_offsets(&self, connectivity: Connectivity) -> Vec<isize> {
+        connectivity
+            .moves()
+            .iter()
+            .map(|&(dx, dy)| dy as isize * self.width as isize + dx as isize)
+            .collect()
+    }
+
+    /// Cells over all worlds, without the border: the length of a result's arrays.
+    pub fn cells(&self) -> usize {
+        self.num_worlds * self.width * self.height
+    }
+
+    /// The unpadded index (as in a result's arrays) of the interior global index `g`.
+    pub fn unpadded(&self, g: u32) -> u32 {
+        let (world, within) = (g as usize / self.plane_bits, g as usize % self.plane_bits);
+        let (y, x) = (within / self.row_bits - 1, within % self.row_bits - 1);
+        ((world * self.height + y) * self.width + x) as u32
+    }
+
+    /// Padded stages (0 for none) in the unpadded order and encoding of a result
+    /// ([`encode_stage`]).
+    pub fn unpad_stages(&self, padded: &[u32]) -> Vec<i32> {
+        let mut out = Vec::with_capacity(self.cells());
+        for w in 0..self.num_worlds {
+            for y in 0..self.height {
+                let start = self.index(w, 0, y) as usize;
+                out.extend(
+                    padded[start..start + self.width]
+                        .iter()
+                        .map(|&s| encode_stage(s)),
+                );
+            }
+        }
+        out
+    }
+
     /// Every interior index of world `world`, row by row.
     pub fn world_cells(&self, world: usize) -> impl Iterator<Item = u32> + '_ {
         (0..self.height).flat_map(move |y| (0..self.width).map(move |x| self.index(world, x, y)))
     }
+}
+
+/// A stage with 0 for none, in a result's encoding: −1 for none. Stages are at most the
+/// number of cells, below 2^31.
+#[inline]
+pub(crate) fn encode_stage(stage: u32) -> i32 {
+    (stage as i32) | -i32::from(stage == 0)
 }
 
 /// The eight bits of each byte as booleans, least significant first.
@@ -156,11 +202,23 @@ impl Planes {
         }
     }
 
+    /// The interior bits as booleans in the unpadded order of a result's arrays
+    /// (`world · width · height + y · width + x`).
+    pub fn to_bools(&self, layout: &Layout) -> Vec<bool> {
+        let mut out = Vec::with_capacity(layout.cells());
+        for w in 0..layout.num_worlds {
+            for y in 0..layout.height {
+                self.append_bools(layout.index(w, 0, y), layout.width, &mut out);
+            }
+        }
+        out
+    }
+
     /// Appends the bits `start .. start + len` to `out` as booleans (the conversion of a
-    /// result's rows into the buffer of a (worlds, height, width) array): 64 bits a window,
+    /// row into the buffer of a (worlds, height, width) array): 64 bits a window,
     /// unpacked eight at a time through a table of the 256 bytes' bits into a buffer on the
     /// stack, and appended with one capacity check per window.
-    pub fn append_bools(&self, start: u32, len: usize, out: &mut Vec<bool>) {
+    fn append_bools(&self, start: u32, len: usize, out: &mut Vec<bool>) {
         let mut bit = start as usize;
         let end = bit + len;
         let mut buffer = [false; 64];

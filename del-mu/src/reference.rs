@@ -227,7 +227,7 @@ pub fn evaluate(
     Ok(MuResult::from_unpadded(
         layout,
         config.connectivity,
-        &region,
+        region,
         stages.as_deref(),
         iterations,
         kind,

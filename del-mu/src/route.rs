@@ -4,8 +4,8 @@
 use crate::error::{ResultError, ResultErrorKind};
 use crate::result::{FixedPointKind, MuResult};
 
-pub(crate) fn route(
-    result: &MuResult,
+pub(crate) fn route<Region: AsRef<[bool]>, Stages: AsRef<[i32]>>(
+    result: &MuResult<Region, Stages>,
     world: usize,
     x: usize,
     y: usize,

@@ -142,80 +142,93 @@ fn epistemic_bay_is_lifted_only_in_worlds_where_the_carrier_knows_it_open() {
     );
 }
 
-/// The flat region and stages (what the Python bindings turn into arrays) agree cell by cell
-/// with `contains` and `stage`, on widths whose padded rows straddle words.
-#[test]
-fn flat_region_and_stages_agree_with_cell_queries() {
-    for width in [1, 5, 62, 63, 64, 65, 130] {
-        let height = 4;
-        let mut d = Domain::new(width, height).unwrap();
-        d.add_layer(
-            "dock",
-            GridLayer::from_fn(width, height, |x, y| (x, y) == (0, 0)),
-        )
-        .unwrap();
-        d.add_layer(
-            "free",
-            GridLayer::from_fn(width, height, |x, y| (x + 2 * y) % 7 != 3),
-        )
-        .unwrap();
-        for text in ["mu Z. dock | free & <>Z", "nu Y. free & <>Y", "dock | free"] {
-            let r = Evaluator::default()
-                .evaluate(&parse(text).unwrap(), &d)
-                .unwrap();
-            let (region, stages) = (r.to_bools(), r.stages_unpadded());
-            assert_eq!(
-                (region.len(), stages.len()),
-                (width * height, width * height)
-            );
-            for y in 0..height {
-                for x in 0..width {
-                    let i = y * width + x;
-                    assert_eq!(region[i], r.contains(0, x, y), "{text} ({x}, {y})");
-                    assert_eq!(
-                        stages[i],
-                        r.stage(0, x, y).unwrap_or(0),
-                        "{text} ({x}, {y})"
-                    );
-                }
-            }
-        }
-    }
-}
-
-mod conversions {
-    //! `to_bools` and `stages_with` (what the bindings turn into numpy arrays) against the cell
-    //! queries, on grids whose rows straddle words in every way.
-    use del_mu::{parse, Domain, Evaluator, GridLayer};
+mod arrays {
+    //! The result's arrays (what the Python bindings hand to numpy as they are), made by the
+    //! fast evaluator in its final encoding, against the reference's: the reachability
+    //! kernel (which writes them while it searches, branchy and branchless depending on the
+    //! floor), the generic engine, a ν root solved by the kernel on its complement, and a root
+    //! that is no fixed point; on three worlds whose floors differ (a bay lifted in one), and
+    //! on widths whose padded rows straddle words in every way.
+    use super::common::carrier_worlds;
+    use del_mu::{parse, reference, Config, Connectivity, Domain, Evaluator, GridLayer};
     use proptest::prelude::*;
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(48))]
+        #![proptest_config(ProptestConfig::with_cases(64))]
         #[test]
-        fn to_bools_and_stages_with_agree_with_the_cell_queries(
+        fn fast_arrays_equal_the_reference_arrays(
             width in 1usize..140,
-            height in 1usize..5,
+            height in 1usize..6,
+            percent in 0u64..=100,
             seed in any::<u64>(),
+            eight in any::<bool>(),
         ) {
-            let free = move |x: usize, y: usize| {
-                (x as u64).wrapping_mul(0x9e37_79b9).wrapping_add(y as u64 * 31) ^ seed
+            let mut state = seed | 1;
+            let mut chance = move |p: u64| {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                state % 100 < p
             };
-            let mut d = Domain::new(width, height).unwrap();
-            d.add_layer("dock", GridLayer::from_fn(width, height, |x, y| (x, y) == (0, 0))).unwrap();
-            d.add_layer("free", GridLayer::from_fn(width, height, |x, y| free(x, y) % 5 != 0)).unwrap();
-            for text in ["mu Z. dock | free & <>Z", "free & !dock"] {
-                let r = Evaluator::default().evaluate(&parse(text).unwrap(), &d).unwrap();
-                let region = r.to_bools();
-                let stages = r.stages_with(|s| i64::from(s) - 1);
-                prop_assert_eq!((region.len(), stages.len()), (width * height, width * height));
-                for y in 0..height {
-                    for x in 0..width {
-                        let i = y * width + x;
-                        prop_assert_eq!(region[i], r.contains(0, x, y));
-                        prop_assert_eq!(stages[i], i64::from(r.stage(0, x, y).unwrap_or(0)) - 1);
+            let (model, kopen) = carrier_worlds(&[0, 1]);
+            let mut d = Domain::with_model(width, height, &model).unwrap();
+            let dock = GridLayer::from_fn(width, height, |_, _| chance(3));
+            d.add_layer("dock", dock).unwrap();
+            d.add_layer("free", GridLayer::from_fn(width, height, |_, _| chance(percent))).unwrap();
+            d.add_layer("bay", GridLayer::from_fn(width, height, |_, _| chance(30))).unwrap();
+            d.add_epistemic("kopen", &kopen).unwrap();
+            let connectivity = if eight { Connectivity::Eight } else { Connectivity::Four };
+            let config = Config::new().connectivity(connectivity);
+            for text in [
+                "mu Z. dock | (free | bay & kopen) & <>Z",
+                "nu Z. !dock & (!free | []Z)",
+                "mu Z. dock | <>Z",
+                "free & !dock",
+            ] {
+                let f = parse(text).unwrap();
+                let slow = reference::evaluate(&f, &d, &config).unwrap();
+                for kernel in [true, false] {
+                    let fast = Evaluator::new(config.reachability_kernel(kernel))
+                        .evaluate(&f, &d)
+                        .unwrap();
+                    prop_assert_eq!(fast.region_cells(), slow.region_cells(), "{} kernel {}", text, kernel);
+                    prop_assert_eq!(fast.stage_cells(), slow.stage_cells(), "{} kernel {}", text, kernel);
+                    prop_assert_eq!(fast.iterations(), slow.iterations());
+                    prop_assert_eq!(fast.region_cells().len(), 3 * width * height);
+                    // Taken out and put back, the arrays answer the same queries.
+                    let (rest, region, stages) = fast.clone().into_arrays();
+                    let back = rest.with_arrays(&region[..], &stages[..]).unwrap();
+                    for world in 0..3 {
+                        prop_assert_eq!(back.count(world), fast.count(world));
+                        prop_assert_eq!(back.region(world), slow.region(world));
+                    }
+                    let start = (0..region.len()).find(|&i| stages[i] > 1);
+                    if let (Some(i), true) = (start, text.starts_with("mu")) {
+                        let (world, cell) = (i / (width * height), i % (width * height));
+                        let (x, y) = (cell % width, cell / width);
+                        prop_assert_eq!(back.route(world, x, y).unwrap(), fast.route(world, x, y).unwrap());
                     }
                 }
             }
         }
+    }
+
+    /// Arrays of another length than the result's are refused, not trusted.
+    #[test]
+    fn arrays_of_the_wrong_length_are_refused() {
+        let mut d = Domain::new(4, 2).unwrap();
+        d.add_layer("dock", GridLayer::from_fn(4, 2, |x, y| (x, y) == (0, 0)))
+            .unwrap();
+        let r = Evaluator::default()
+            .evaluate(&parse("mu Z. dock | <>Z").unwrap(), &d)
+            .unwrap();
+        let (rest, region, stages) = r.into_arrays();
+        assert_eq!(stages, [1, 2, 3, 4, 2, 3, 4, 5]);
+        let short = rest
+            .clone()
+            .with_arrays(&region[1..], &stages[..])
+            .unwrap_err();
+        assert_eq!(short.kind(), &del_mu::ResultErrorKind::Mismatch);
+        assert!(rest.with_arrays(&region[..], &stages[..7]).is_err());
     }
 }
