@@ -5,7 +5,8 @@ kopen) & <>Z on its 310 x 510 floors with 3 worlds. For each floor, alternately:
 Python call (numpy atoms in, checked and packed; the region and stage arrays out, which
 are made on first access, so the timing reads both) and the same
 evaluation timed inside Rust on a domain built once (`delkit._lib.mu._time_rust_evaluate`), both in
-this process, so that both see the same machine load. Prints the medians and their ratio.
+this process, so that both see the same machine load. Prints the minimum and the median of
+each and the ratio of the minima (the least disturbed by other processes).
 
     .venv/bin/python bindings-python/bench/mu_overhead.py [runs]
 
@@ -70,9 +71,10 @@ def main(runs):
         state = state.apply(action, event)
     assert state.worlds == 3
     epistemic = {"kopen": "K carrier open(t2)"}
-    print(f"mu query on {WIDTH} x {HEIGHT} x {state.worlds} worlds, median of {runs} alternating runs")
-    print(f"{'floor':<10} {'iters':>6} {'python ms':>10} {'(no arrays)':>11} {'rust ms':>9} "
-          f"{'python/rust':>12} {'min/min':>8}")
+    print(f"mu query on {WIDTH} x {HEIGHT} x {state.worlds} worlds, {runs} alternating runs; "
+          "minimum (median) in ms")
+    print(f"{'floor':<10} {'iters':>6} {'python':>15} {'(no arrays)':>15} {'rust':>15} "
+          f"{'python/rust':>12}")
     ratios = []
     for name, make in [("open", open_floor), ("maze", maze_floor), ("warehouse", warehouse_floor)]:
         d, free, bay = make()
@@ -87,14 +89,15 @@ def main(runs):
             python_times.append(time.perf_counter() - start)
             bare_times.append(bare)
             assert region.shape == stage.shape == (state.worlds, HEIGHT, WIDTH)
+            del result, region, stage
             rust_times.append(
                 delkit._lib.mu._time_rust_evaluate(FORMULA, atoms, state=state, epistemic=epistemic, runs=1)
             )
-        py, rs = statistics.median(python_times), statistics.median(rust_times)
-        bare = statistics.median(bare_times)
-        ratios.append(py / rs)
-        print(f"{name:<10} {result.iterations:>6} {py * 1e3:>10.2f} {bare * 1e3:>11.2f} "
-              f"{rs * 1e3:>9.2f} {py / rs:>12.2f} {min(python_times) / min(rust_times):>8.2f}")
+        cell = lambda times: f"{min(times) * 1e3:.3f} ({statistics.median(times) * 1e3:.3f})"
+        ratio = min(python_times) / min(rust_times)
+        ratios.append(ratio)
+        print(f"{name:<10} {delkit.mu.evaluate(FORMULA, atoms, state=state, epistemic=epistemic).iterations:>6} "
+              f"{cell(python_times):>15} {cell(bare_times):>15} {cell(rust_times):>15} {ratio:>12.3f}")
     return ratios
 
 

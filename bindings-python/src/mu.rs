@@ -454,9 +454,8 @@ impl MuResult {
     }
 
     fn __repr__(&self, py: Python<'_>) -> Result<String> {
-        let counts: Vec<usize> = self.with_arrays(py, |r| {
-            (0..r.num_worlds()).map(|w| r.count(w)).collect()
-        })?;
+        let counts: Vec<usize> =
+            self.with_arrays(py, |r| (0..r.num_worlds()).map(|w| r.count(w)).collect())?;
         Ok(format!(
             "MuResult(worlds={}, height={}, width={}, iterations={}, cells={counts:?})",
             self.rest.num_worlds(),

@@ -24,7 +24,7 @@ use crate::error::MuError;
 use crate::grid::Connectivity;
 use crate::lower::{lower, Ir, WorldRelation};
 use crate::planes::{Layout, Planes};
-use crate::reach::{reach, ReachOut};
+use crate::reach::{reach, Reached};
 use crate::result::{FixedPointKind, MuResult};
 use crate::syntax::MuFormula;
 use std::rc::Rc;
@@ -143,15 +143,12 @@ impl Evaluator {
                     .then(|| solver.as_reach(*var))
                     .flatten();
                 match kernel {
-                    // The kernel writes both arrays as it reaches cells: no pass after it.
                     Some((target, safe)) => {
-                        let mut region = vec![false; layout.cells()];
-                        let mut stages = vec![-1; layout.cells()];
-                        let out = ReachOut {
-                            region: &mut region,
-                            stages: &mut stages,
-                        };
-                        let iterations = reach(&ctx, &target, &safe, &mut arena[*var], out);
+                        let Reached {
+                            mut region,
+                            stages,
+                            iterations,
+                        } = reach(&ctx, &target, &safe);
                         if complemented {
                             region.iter_mut().for_each(|cell| *cell = !*cell);
                         }
@@ -198,8 +195,6 @@ pub(crate) struct Ctx {
     pub(crate) layout: Layout,
     pub(crate) interior: Rc<Planes>,
     pub(crate) offsets: Vec<isize>,
-    /// The same moves in the unpadded order of the result's arrays.
-    pub(crate) unpadded_offsets: Vec<isize>,
     /// Interior cells with no grid neighbour, where □ holds vacuously (none unless the grid
     /// has a single cell).
     square_vacuous: Option<Planes>,
@@ -214,14 +209,12 @@ impl Ctx {
         relations: Vec<WorldRelation>,
     ) -> Self {
         let offsets = layout.offsets(connectivity);
-        let unpadded_offsets = layout.unpadded_offsets(connectivity);
         // Every cell of a grid of two or more cells has a neighbour in both connectivities.
         let square_vacuous = (layout.width * layout.height == 1).then(|| interior.as_ref().clone());
         Self {
             layout,
             interior,
             offsets,
-            unpadded_offsets,
             square_vacuous,
             relations,
         }

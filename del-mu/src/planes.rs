@@ -48,26 +48,9 @@ impl Layout {
             .collect()
     }
 
-    /// The index offsets of the moves in the unpadded order of a result's arrays
-    /// (`world · width · height + y · width + x`), in the order of [`Connectivity::moves`].
-    pub fn unpadded_offsets(&self, connectivity: Connectivity) -> Vec<isize> {
-        connectivity
-            .moves()
-            .iter()
-            .map(|&(dx, dy)| dy as isize * self.width as isize + dx as isize)
-            .collect()
-    }
-
     /// Cells over all worlds, without the border: the length of a result's arrays.
     pub fn cells(&self) -> usize {
         self.num_worlds * self.width * self.height
-    }
-
-    /// The unpadded index (as in a result's arrays) of the interior global index `g`.
-    pub fn unpadded(&self, g: u32) -> u32 {
-        let (world, within) = (g as usize / self.plane_bits, g as usize % self.plane_bits);
-        let (y, x) = (within / self.row_bits - 1, within % self.row_bits - 1);
-        ((world * self.height + y) * self.width + x) as u32
     }
 
     /// Padded stages (0 for none) in the unpadded order and encoding of a result
@@ -263,12 +246,6 @@ impl Planes {
             .filter(|&&w| w != 0 && w != u64::MAX)
             .count();
         mixed as f64 / self.words.len().max(1) as f64
-    }
-
-    /// Adds `g` if `condition`, without a branch.
-    #[inline]
-    pub fn insert_if(&mut self, g: u32, condition: bool) {
-        self.words[(g >> 6) as usize] |= u64::from(condition) << (g & 63);
     }
 
     /// `within \ self`: the complement inside the interior, so the border stays zero.

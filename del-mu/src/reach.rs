@@ -1,141 +1,144 @@
 //! The reachability kernel: μZ. (T ∨ (S ∧ ◇Z)) solved by a breadth-first search whose
-//! layers are exactly the Kleene stages, writing the result's arrays as it goes.
+//! layers are exactly the Kleene stages, each world's stages copied into the result's arrays
+//! while they are still in cache.
 
 use crate::eval::{neighbour, Ctx};
-use crate::planes::Planes;
+use crate::planes::{encode_stage, Planes};
 use std::rc::Rc;
 
-/// The arrays the kernel fills, in the unpadded order and the final encoding of a result
-/// (`world · width · height + y · width + x`): they become the result's arrays as they are.
-pub(crate) struct ReachOut<'a> {
-    /// The cells reached (starts all false).
-    pub region: &'a mut [bool],
-    /// Each reached cell's stage (starts all −1, the encoding of "no stage").
-    pub stages: &'a mut [i32],
+/// A result's arrays, in its order (`world · width · height + y · width + x`) and encoding
+/// (−1: no stage), with the iteration count.
+pub(crate) struct Reached {
+    pub region: Vec<bool>,
+    pub stages: Vec<i32>,
+    pub iterations: usize,
 }
 
 /// μZ. (T ∨ (S ∧ ◇Z)) by frontier propagation: stage 1 is T, stage k + 1 the cells of S not
 /// yet reached next to a cell of stage k. Worlds do not interact through ◇, so each world is
-/// solved on its own (its arrays stay in cache), with one flat queue in which the cells of
-/// each stage follow those of the stage before. Which cells were reached is kept in
-/// `visited`, padded bit planes, so that a move needs no bounds check; the queue carries each
-/// cell's padded index (for its moves) beside its unpadded one (for the arrays of `out`,
-/// written once per reached cell, when it leaves the queue). Returns the iteration count,
-/// the largest stage over all worlds.
-pub(crate) fn reach(
-    ctx: &Ctx,
-    target: &Planes,
-    safe: &Option<Rc<Planes>>,
-    visited: &mut Planes,
-    out: ReachOut<'_>,
-) -> usize {
+/// solved on its own, layer by layer, over a padded scratch array of one world's stages (0:
+/// not reached), so that a move needs no bounds check and a visit test is one load. After
+/// each world its stages are appended to the result's arrays, row by row, while the scratch
+/// is still in cache, and the scratch is zeroed by the same reads for the next world: the
+/// arrays are written once, in order, and besides them the kernel holds one world's scratch
+/// and two layers.
+///
+/// (Writing the unpadded arrays from inside the search instead, with the queue carrying both
+/// indices, was measured 1.5 times slower on the 310 × 510 × 3 benchmark: the loop runs out
+/// of registers and the writes scatter over two more arrays. A whole-world queue instead of
+/// two layers made the allocator hand the memory back to the system after each call, so
+/// that every call page-faulted its arrays in afresh.)
+pub(crate) fn reach(ctx: &Ctx, target: &Planes, safe: &Option<Rc<Planes>>) -> Reached {
     let safe: &Planes = safe.as_deref().unwrap_or(&ctx.interior);
     // Whether a move is admitted is predictable on floors of walls and open space and a coin
     // toss on floors of scattered obstacles, where mispredicted branches cost more than the
     // few extra instructions of the branchless loop. Scattered obstacles leave few words of
     // `safe` uniform.
     let branchless = safe.mixed_word_fraction() > 0.5;
-    reach_dispatch(ctx, target, safe, visited, out, branchless) as usize
+    reach_dispatch(ctx, target, safe, branchless)
 }
 
 /// Runs the kernel loop for the connectivity's number of moves, with or without branches.
-fn reach_dispatch(
-    ctx: &Ctx,
-    target: &Planes,
-    safe: &Planes,
-    visited: &mut Planes,
-    out: ReachOut<'_>,
-    branchless: bool,
-) -> u32 {
+fn reach_dispatch(ctx: &Ctx, target: &Planes, safe: &Planes, branchless: bool) -> Reached {
     // A fixed number of moves lets the compiler unroll the innermost loop.
     fn moves<const N: usize>(offsets: &[isize]) -> [isize; N] {
         std::array::from_fn(|i| offsets[i])
     }
-    let (o, u) = (&ctx.offsets, &ctx.unpadded_offsets);
-    let k = Kernel {
-        ctx,
-        target,
-        safe,
-        visited,
-        out,
+    let o = &ctx.offsets;
+    let layout = &ctx.layout;
+    let plane = layout.plane_bits;
+    let targets: Vec<u32> = target.ones().collect();
+    let mut out = Reached {
+        region: Vec::with_capacity(layout.cells()),
+        stages: Vec::with_capacity(layout.cells()),
+        iterations: 0,
     };
-    match (o.len(), branchless) {
-        (4, false) => k.run::<4, false>(moves(o), moves(u)),
-        (4, true) => k.run::<4, true>(moves(o), moves(u)),
-        (_, false) => k.run::<8, false>(moves(o), moves(u)),
-        (_, true) => k.run::<8, true>(moves(o), moves(u)),
-    }
-}
-
-/// The kernel's operands.
-struct Kernel<'a, 'o> {
-    ctx: &'a Ctx,
-    target: &'a Planes,
-    safe: &'a Planes,
-    visited: &'a mut Planes,
-    out: ReachOut<'o>,
-}
-
-impl Kernel<'_, '_> {
-    /// The search with `MOVES` moves of padded offsets `offsets` and unpadded offsets
-    /// `unpadded` (the same moves in the arrays' order).
-    fn run<const MOVES: usize, const BRANCHLESS: bool>(
-        self,
-        offsets: [isize; MOVES],
-        unpadded: [isize; MOVES],
-    ) -> u32 {
-        let Kernel {
-            ctx,
-            target,
-            safe,
-            visited,
-            out,
-        } = self;
-        let layout = &ctx.layout;
-        let plane = layout.plane_bits as u32;
-        let targets: Vec<u32> = target.ones().collect();
-        // (padded, unpadded) per queued cell. A world has width · height cells, each queued
-        // at most once; the one extra slot takes the speculative write of the last move.
-        let mut queue = vec![(0u32, 0u32); layout.width * layout.height + 1];
-        let mut deepest = 0;
-        for world in 0..layout.num_worlds as u32 {
-            let mut tail = 0;
-            for &g in targets.iter().filter(|&&g| g / plane == world) {
-                visited.insert(g);
-                queue[tail] = (g, layout.unpadded(g));
-                tail += 1;
-            }
-            // The cells of stage k are queue[layer_start .. layer_end] for the current k.
-            let (mut head, mut layer_end, mut stage) = (0, 0, 0);
-            while head < tail {
-                if head == layer_end {
-                    stage += 1;
-                    layer_end = tail;
-                }
-                let (g, u) = queue[head];
-                head += 1;
-                out.stages[u as usize] = stage;
-                out.region[u as usize] = true;
-                for (o, du) in offsets.into_iter().zip(unpadded) {
-                    let h = neighbour(g, o);
-                    // The border of `safe` is zero, so no move leaves the grid, and a cell
-                    // outside it (whose unpadded index means nothing) is never queued.
-                    if BRANCHLESS {
-                        let fresh = !visited.contains(h) & safe.contains(h);
-                        visited.insert_if(h, fresh);
-                        queue[tail] = (h, u.wrapping_add_signed(du as i32));
-                        tail += usize::from(fresh);
-                    } else if !visited.contains(h) && safe.contains(h) {
-                        visited.insert(h);
-                        queue[tail] = (h, u.wrapping_add_signed(du as i32));
-                        tail += 1;
-                    }
-                }
-            }
-            deepest = deepest.max(stage);
+    let mut scratch = vec![0u32; plane];
+    let mut layers = Layers::default();
+    for world in 0..layout.num_worlds {
+        let base = (world * plane) as u32;
+        layers.current.clear();
+        layers.current.extend(
+            targets
+                .iter()
+                .filter(|&&g| g / plane as u32 == world as u32)
+                .map(|&g| g - base),
+        );
+        // The planes of `safe` are read at the world's offset: the scratch is one world.
+        let safe = |h: u32| safe.contains(base + h);
+        let (scratch, layers) = (&mut scratch[..], &mut layers);
+        let deepest = match (o.len(), branchless) {
+            (4, false) => search::<4, false>(moves(o), safe, scratch, layers),
+            (4, true) => search::<4, true>(moves(o), safe, scratch, layers),
+            (_, false) => search::<8, false>(moves(o), safe, scratch, layers),
+            (_, true) => search::<8, true>(moves(o), safe, scratch, layers),
+        };
+        out.iterations = out.iterations.max(deepest as usize);
+        for y in 0..layout.height {
+            let start = layout.index(0, 0, y) as usize;
+            let row = &mut scratch[start..start + layout.width];
+            out.region.extend(row.iter().map(|&s| s != 0));
+            out.stages
+                .extend(row.iter_mut().map(|s| encode_stage(std::mem::take(s))));
         }
-        deepest as u32
     }
+    out
+}
+
+/// The buffers of the current stage's cells and the next one's (their lengths are only
+/// capacities: the moves write past the cells kept, see [`search`]).
+#[derive(Default)]
+struct Layers {
+    current: Vec<u32>,
+    next: Vec<u32>,
+}
+
+/// The search of one world over `stages` (its padded stages, all 0 on entry) from the cells
+/// of `layers.current`, with `MOVES` moves of padded offsets `offsets`; `safe` says whether a
+/// padded index of the world is admitted (never on the border). Returns the largest stage.
+fn search<const MOVES: usize, const BRANCHLESS: bool>(
+    offsets: [isize; MOVES],
+    safe: impl Fn(u32) -> bool,
+    stages: &mut [u32],
+    layers: &mut Layers,
+) -> u32 {
+    let Layers { current, next } = layers;
+    let mut len = current.len();
+    for &g in &current[..] {
+        stages[g as usize] = 1;
+    }
+    let mut stage = 0;
+    while len > 0 {
+        stage += 1;
+        let next_stage = stage + 1;
+        let mut tail = 0;
+        for &g in &current[..len] {
+            // Room for every move of this cell, so that a move is written before it is known
+            // to be kept (the branchless loop keeps it by advancing `tail`). The buffers only
+            // grow, to the largest layer.
+            if next.len() < tail + MOVES {
+                next.resize(2 * (tail + MOVES), 0);
+            }
+            for o in offsets {
+                let h = neighbour(g, o);
+                // The border of `safe` is zero, so no move leaves the grid.
+                if BRANCHLESS {
+                    let fresh = (stages[h as usize] == 0) & safe(h);
+                    stages[h as usize] |= next_stage & 0u32.wrapping_sub(u32::from(fresh));
+                    next[tail] = h;
+                    tail += usize::from(fresh);
+                } else if stages[h as usize] == 0 && safe(h) {
+                    stages[h as usize] = next_stage;
+                    next[tail] = h;
+                    tail += 1;
+                }
+            }
+        }
+        // The next layer becomes the current one, and the old one's buffer takes the next.
+        std::mem::swap(current, next);
+        len = tail;
+    }
+    stage
 }
 
 #[cfg(test)]
@@ -173,20 +176,12 @@ mod tests {
             let target =
                 Planes::from_layer(&layout, &GridLayer::from_fn(w, h, |_, _| next() % 100 < 3));
             let run = |branchless: bool| {
-                let mut stages = vec![-1; layout.cells()];
-                let mut region = vec![false; layout.cells()];
-                let mut visited = Planes::empty(&layout);
-                let out = ReachOut {
-                    region: &mut region,
-                    stages: &mut stages,
-                };
-                let deepest = reach_dispatch(&ctx, &target, &safe, &mut visited, out, branchless);
-                (deepest, stages, region, visited)
+                let r = reach_dispatch(&ctx, &target, &safe, branchless);
+                (r.iterations, r.stages, r.region)
             };
             let (branchy, branchless) = (run(false), run(true));
             assert_eq!(branchy, branchless, "round {round}");
-            // The arrays say the same as the padded planes, cell by cell.
-            assert_eq!(branchy.3.to_bools(&layout), branchy.2, "round {round}");
+            assert_eq!(branchy.1.len(), layout.cells());
             assert_eq!(
                 branchy.2,
                 branchy.1.iter().map(|&s| s >= 1).collect::<Vec<_>>()
