@@ -5,7 +5,10 @@
 //! against the reference Kleene iteration.
 //!
 //! Criterion times the fast evaluator, the BFS and the generic semi-naive engine (the fast
-//! evaluator with its reachability kernel turned off). The reference takes seconds to minutes per
+//! evaluator with its reachability kernel turned off). The fast evaluator's time includes its
+//! result's arrays in their final form (unpadded bool region, int32 stages with −1 for none):
+//! the call the Python bindings make, which hands those vectors to numpy as they are, so the
+//! comparison with `bindings-python/bench/mu_overhead.py` is of the same work. The reference takes seconds to minutes per
 //! query on this grid, so it is timed once per floor in the same run (set
 //! `MU_BENCH_SKIP_REFERENCE=1` to leave it out). After the criterion run the ratios are
 //! printed, with the fast evaluator and the BFS timed again here (the median of several runs)
