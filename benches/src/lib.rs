@@ -6,7 +6,11 @@
 
 use del_core::puzzles::MuddyChildren;
 use del_core::{AgentId, AtomId, KripkeModel, ModelBuilder, Vocabulary, WorldId};
+use del_plan::epddl::ground::ground;
+use del_plan::epddl::{load_task, SourceMap};
+use del_plan::ground_task::GroundTask;
 use std::hint::black_box;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -15,6 +19,50 @@ use std::time::Instant;
 pub fn muddy_children(n: usize) -> MuddyChildren {
     let actual: Vec<bool> = (0..n).map(|i| i < n.div_ceil(2)).collect();
     MuddyChildren::new(n, &actual)
+}
+
+/// The same muddy-children model as [`muddy_children`], with each child's relation stored by
+/// its classes (the pairs of worlds that differ in the child's own bit), as the grounder
+/// builds the initial states of S5 theories and as contraction stores every equivalence.
+#[must_use]
+pub fn muddy_children_by_classes(n: usize) -> KripkeModel {
+    let puzzle = muddy_children(n);
+    let model = &puzzle.model;
+    let mut builder = ModelBuilder::new(model.vocab().clone());
+    for w in model.worlds() {
+        builder.add_world(model.true_atoms(w).collect::<Vec<_>>());
+    }
+    for (i, &child) in puzzle.children.iter().enumerate() {
+        // Worlds w and w ^ (1 << i) share the class numbered by w with bit i cleared.
+        let classes: Vec<u32> = (0..1u32 << n).map(|w| w & !(1 << i)).collect();
+        builder.set_partition(child, &classes);
+    }
+    for w in model.designated().iter() {
+        builder.designate(w);
+    }
+    builder
+        .build()
+        .expect("the muddy children model is well formed")
+}
+
+/// Active Muddy Child's `ask(child)` on the muddy-children vocabulary: a public sensing of
+/// whether `child` knows whether it is muddy (events `Kw` and `¬Kw`, everyone observing).
+#[must_use]
+pub fn ask(puzzle: &MuddyChildren, child: usize) -> del_core::EventModel {
+    use del_core::{ActionKind, ActionType, Event, Formula, Observer, Visibility};
+    let knows = Formula::knows_whether(puzzle.children[child], Formula::atom(puzzle.muddy[child]));
+    ActionType::new(Visibility::Public, ActionKind::Sensing)
+        .build(
+            &format!("ask_c{child}"),
+            puzzle.model.vocab().clone(),
+            vec![
+                Event::epistemic("pos", knows.clone()),
+                Event::epistemic("neg", Formula::not(knows)),
+            ],
+            &[],
+            Some(Observer::Fully.into()),
+        )
+        .expect("a public sensing action of two events")
 }
 
 /// A model of `copies × 2^n` worlds that contracts to far fewer: `copies` copies of the
@@ -87,4 +135,36 @@ pub fn median_seconds<T>(runs: usize, mut f: impl FnMut() -> T) -> f64 {
         .collect();
     times.sort_by(f64::total_cmp);
     times[runs / 2]
+}
+
+/// The public EPDDL corpus (`../shared/epddl` beside the repository).
+#[must_use]
+pub fn corpus() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/epddl")
+}
+
+/// The ground task of an EPDDL domain and problem, with an action-type library if given.
+///
+/// # Panics
+///
+/// When a file cannot be read or has errors: a benchmark's input is fixed.
+#[must_use]
+pub fn load_epddl(domain: &Path, problem: &Path, library: Option<&Path>) -> GroundTask {
+    let mut sources = SourceMap::new();
+    let d = sources.load(domain).expect("domain file");
+    let p = sources.load(problem).expect("problem file");
+    let libraries: Vec<_> = library
+        .into_iter()
+        .map(|l| sources.load(l).expect("library file"))
+        .collect();
+    let (loaded, diagnostics) = load_task(&mut sources, d, Some(p), &libraries);
+    let loaded = loaded.unwrap_or_else(|| {
+        panic!(
+            "{:?}",
+            diagnostics.first().map(|d| d.display(&sources).to_string())
+        )
+    });
+    ground(&loaded)
+        .unwrap_or_else(|e| panic!("{}", e.display(&sources)))
+        .into()
 }
