@@ -24,7 +24,7 @@ use crate::error::MuError;
 use crate::grid::Connectivity;
 use crate::lower::{lower, Ir, WorldRelation};
 use crate::planes::{Layout, Planes};
-use crate::reach::reach;
+use crate::reach::{reach, Reached};
 use crate::result::{FixedPointKind, MuResult};
 use crate::syntax::MuFormula;
 use std::rc::Rc;
@@ -133,28 +133,45 @@ impl Evaluator {
         fold_closed(&mut root, true, &mut arena, &ctx);
         // Stages belong to a fixed point at the root of the formula as written (a negated μ
         // lowers to a complemented μ too, but reports no stages).
+        // The result's arrays are made here, in their final order and encoding (unpadded,
+        // bool and int32 with −1 for no stage), so that a caller hands them on as they are.
         let (region, stages, iterations) = match &root {
             Ir::Mu { var, body, .. } | Ir::CoMu { var, body, .. } if formula.is_fixed_point() => {
-                let mut stages = vec![0u32; layout.total_bits()];
+                let complemented = matches!(root, Ir::CoMu { .. });
                 let mut solver = Solver::new(body, Some(*var), &[*var], &mut arena, &ctx);
                 let kernel = (!self.config.generic_only)
                     .then(|| solver.as_reach(*var))
                     .flatten();
-                let iterations = match kernel {
+                match kernel {
                     Some((target, safe)) => {
-                        reach(&ctx, &target, &safe, &mut arena[*var], &mut stages)
+                        let Reached {
+                            mut region,
+                            stages,
+                            iterations,
+                        } = reach(&ctx, &target, &safe);
+                        if complemented {
+                            region.iter_mut().for_each(|cell| *cell = !*cell);
+                        }
+                        (region, stages, iterations)
                     }
-                    None => solver.run(&[], &mut arena, &ctx, Some(&mut stages)).1,
-                };
-                let value = std::mem::replace(&mut arena[*var], Planes::empty(&layout));
-                let region = if matches!(root, Ir::CoMu { .. }) {
-                    value.complement_within(&ctx.interior)
-                } else {
-                    value
-                };
-                (region, stages, iterations)
+                    None => {
+                        let mut padded = vec![0u32; layout.total_bits()];
+                        let iterations = solver.run(&[], &mut arena, &ctx, Some(&mut padded)).1;
+                        let value = std::mem::replace(&mut arena[*var], Planes::empty(&layout));
+                        let region = if complemented {
+                            value.complement_within(&ctx.interior)
+                        } else {
+                            value
+                        };
+                        let stages = layout.unpad_stages(&padded);
+                        (region.to_bools(&layout), stages, iterations)
+                    }
+                }
             }
-            other => (evaluate_ir(other, &mut arena, &ctx), Vec::new(), 0),
+            other => {
+                let region = evaluate_ir(other, &mut arena, &ctx);
+                (region.to_bools(&layout), vec![-1; layout.cells()], 0)
+            }
         };
         let kind = match formula {
             MuFormula::Mu(..) => Some(FixedPointKind::Least),
