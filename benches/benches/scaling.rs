@@ -40,12 +40,14 @@ fn configs() -> Vec<(&'static str, PlannerConfig)> {
     let off = PlannerConfig::new()
         .with_relaxation(false)
         .with_unsolvable_memo(false)
+        .with_size_bounds(false)
         .with_commutation(false)
         .with_depth_bound(false);
     vec![
         ("all_off", off),
         ("relaxation", off.with_relaxation(true)),
         ("unsolvable_memo", off.with_unsolvable_memo(true)),
+        ("size_bounds", off.with_size_bounds(true)),
         ("commutation", off.with_commutation(true)),
         ("depth_bound", off.with_depth_bound(true)),
         ("all_on", PlannerConfig::new()),

@@ -19,6 +19,7 @@ fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
     let off = base
         .with_relaxation(false)
         .with_unsolvable_memo(false)
+        .with_size_bounds(false)
         .with_commutation(false)
         .with_depth_bound(false)
         .with_symmetry(false);
@@ -27,6 +28,8 @@ fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
         ("all off", off),
         ("relaxation alone", off.with_relaxation(true)),
         ("memo alone", off.with_unsolvable_memo(true)),
+        ("size bounds alone", off.with_size_bounds(true)),
+        ("all but size bounds", base.with_size_bounds(false)),
         ("commutation alone", off.with_commutation(true)),
         ("depth bound alone", off.with_depth_bound(true)),
         ("symmetry alone", off.with_symmetry(true)),

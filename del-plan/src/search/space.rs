@@ -486,12 +486,18 @@ pub struct StateSpace<'t> {
     /// The task's commuting pairs, when move pruning is on
     /// ([`with_move_pruning`](Self::with_move_pruning)) and some pair commutes.
     commutation: Option<Commutation>,
+    /// The calls of [`exceeded`](Self::exceeded) left before it reads the clock again.
+    clock_countdown: usize,
     /// AO*'s successor lookup by commuting actions, when it is on
     /// ([`with_successor_lookup`](Self::with_successor_lookup)).
     successors: Option<Successors>,
     /// The statistics so far.
     pub stats: Stats,
 }
+
+/// How many actions an expansion applies, and how many times [`StateSpace::exceeded`] is
+/// asked, between two readings of the clock for the time limit.
+const CLOCK_EVERY: usize = 16;
 
 impl<'t> StateSpace<'t> {
     /// A state space whose state 0 is the task's initial state.
@@ -526,6 +532,7 @@ impl<'t> StateSpace<'t> {
             symmetry,
             relabelled: Vec::new(),
             commutation: None,
+            clock_countdown: 0,
             successors: None,
             stats: Stats::default(),
         };
@@ -788,8 +795,10 @@ impl<'t> StateSpace<'t> {
     /// its own cache), and [`intern_expansion`](Self::intern_expansion) then interns the
     /// results in order.
     ///
-    /// After each action the limits of `budget` are checked; once one is passed, the
-    /// remaining actions are not applied and `out.stopped` says which limit it was.
+    /// After each action the limits of `budget` are checked (the clock only every
+    /// [`CLOCK_EVERY`] actions applied and after the last: reading it costs as much as a
+    /// small action's update); once one is passed, the remaining actions are not applied and
+    /// `out.stopped` says which limit it was.
     ///
     /// `after` is the action by which state `id` was first met, for move pruning (breadth-first
     /// search gives it; see [`with_move_pruning`](Self::with_move_pruning)).
@@ -832,7 +841,9 @@ impl<'t> StateSpace<'t> {
         out.state = id;
         out.complete =
             actions == (0..self.actions.len()) && symmetric.is_empty() && after.is_none();
-        for action in actions {
+        let last = actions.len().saturating_sub(1);
+        let mut since_clock = 0;
+        for (tried, action) in actions.enumerate() {
             if symmetric.get(action) == Some(&true) {
                 continue;
             }
@@ -851,7 +862,12 @@ impl<'t> StateSpace<'t> {
                 }
                 None => self.compute_one(&at, check_strictly, action, split, cache, out)?,
             }
-            if let Some(reason) = self.over_budget(budget, out) {
+            since_clock += 1;
+            let read_clock = since_clock == CLOCK_EVERY || tried == last;
+            if read_clock {
+                since_clock = 0;
+            }
+            if let Some(reason) = self.over_budget(budget, read_clock, out) {
                 out.stopped = Some(reason);
                 break;
             }
@@ -859,9 +875,15 @@ impl<'t> StateSpace<'t> {
         Ok(())
     }
 
-    /// The limit of `budget` that the table with `pending` interned would pass, if any.
-    fn over_budget(&self, budget: Budget, pending: &mut Expansion) -> Option<StopReason> {
-        if let Some(limit) = self.config.time_limit() {
+    /// The limit of `budget` that the table with `pending` interned would pass, if any (the
+    /// time limit only with `read_clock`).
+    fn over_budget(
+        &self,
+        budget: Budget,
+        read_clock: bool,
+        pending: &mut Expansion,
+    ) -> Option<StopReason> {
+        if let Some(limit) = self.config.time_limit().filter(|_| read_clock) {
             if self.clock.elapsed() > limit {
                 return Some(StopReason::TimeLimit(limit));
             }
@@ -1066,11 +1088,19 @@ impl<'t> StateSpace<'t> {
     }
 
     /// The limit that has been passed, if any. Once one has, the search is stopped: every
-    /// later call returns the same reason.
+    /// later call returns the same reason. The clock is read at the first call and then
+    /// every 16 calls (a search asks after every state it visits, and reading
+    /// the clock costs more than most visits); every expansion reads it too.
     pub fn exceeded(&mut self) -> Option<StopReason> {
         if self.stopped.is_none() {
+            let read_clock = self.clock_countdown == 0;
+            self.clock_countdown = if read_clock {
+                CLOCK_EVERY - 1
+            } else {
+                self.clock_countdown - 1
+            };
             self.stopped = self.over_stored_limits().or_else(|| {
-                let limit = self.config.time_limit()?;
+                let limit = self.config.time_limit().filter(|_| read_clock)?;
                 (self.clock.elapsed() > limit).then_some(StopReason::TimeLimit(limit))
             });
         }

@@ -14,6 +14,10 @@ pub struct Techniques {
     /// AO* keeps no memo of the states it has proved unsolvable.
     #[arg(long)]
     pub no_unsolvable_memo: bool,
+    /// AO*'s size phase searches without lower bounds on sizes (the same policy, for
+    /// measuring what they save).
+    #[arg(long)]
+    pub no_size_bounds: bool,
     /// bfs does not skip, at a state first reached by an action, the earlier actions that
     /// commute with it on every state, and aostar does not look their results up (the plan
     /// and the states met are the same; for measuring what it saves).
@@ -40,6 +44,7 @@ impl Techniques {
         let config = config
             .with_relaxation(!self.no_relaxation)
             .with_unsolvable_memo(!self.no_unsolvable_memo)
+            .with_size_bounds(!self.no_size_bounds)
             .with_commutation(!self.no_commutation)
             .with_depth_bound(!self.no_depth_bound);
         if self.symmetry || self.no_symmetry {
