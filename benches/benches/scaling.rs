@@ -42,9 +42,11 @@ fn configs() -> Vec<(&'static str, PlannerConfig)> {
         .with_unsolvable_memo(false)
         .with_size_bounds(false)
         .with_commutation(false)
-        .with_depth_bound(false);
+        .with_depth_bound(false)
+        .with_symmetry(false);
     vec![
         ("all_off", off),
+        ("symmetry", off.with_symmetry(true)),
         ("relaxation", off.with_relaxation(true)),
         ("unsolvable_memo", off.with_unsolvable_memo(true)),
         ("size_bounds", off.with_size_bounds(true)),
