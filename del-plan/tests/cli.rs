@@ -429,6 +429,33 @@ fn generate_refuses_arguments_out_of_range_by_name() {
 }
 
 #[test]
+fn generate_names_an_output_directory_that_is_missing_or_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a-file");
+    std::fs::write(&file, "kept").unwrap();
+    for (output, expected) in [
+        (dir.path().join("missing"), "missing: no such directory"),
+        (file.clone(), "a-file: not a directory"),
+    ] {
+        let out = delkit(&[
+            "generate",
+            "pass-through",
+            "--bays",
+            "3",
+            "--scouts",
+            "2",
+            "-o",
+            output.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{output:?}");
+        let message = String::from_utf8_lossy(&out.stderr);
+        assert!(message.contains(expected), "{output:?}: {message}");
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "kept");
+    assert!(!dir.path().join("missing").exists());
+}
+
+#[test]
 fn two_uncovered_bays_are_refuted_by_the_relaxation_and_searched_without_it() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().to_str().unwrap();

@@ -179,7 +179,11 @@ fn exit_statuses_of_export_and_ground_json() {
         &[],
     );
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(stderr(&out).contains("not a directory"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("missing: no such directory"),
+        "{}",
+        stderr(&out)
+    );
     // Tiger's initial state (4.2 × 10⁸ edges) cannot be written: nothing is left behind.
     let out = export_into(
         dir.path(),

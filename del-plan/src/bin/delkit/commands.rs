@@ -205,12 +205,7 @@ pub fn run(command: Command) -> Result<ExitCode, Failure> {
 
 /// `delkit export`: grounds the task and writes it into `dir`, atomically.
 fn export(files: &TaskFiles, dir: &Path) -> Result<ExitCode, Failure> {
-    if !dir.is_dir() {
-        return Err(Failure::usage(format!(
-            "{}: not a directory",
-            dir.display()
-        )));
-    }
+    crate::output::require_directory(dir)?;
     let grounding = load_and_ground(files)?;
     let document = ground_json::export(&JsonTask::from(grounding)).map_err(|e| e.to_string())?;
     let mut text = serde_json::to_string_pretty(&document).map_err(|e| e.to_string())?;

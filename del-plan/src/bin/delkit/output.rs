@@ -49,3 +49,21 @@ pub(crate) use {noteln, outln};
 pub fn write_file(path: &std::path::Path, text: &str) -> Result<(), Failure> {
     std::fs::write(path, text).map_err(|e| Failure::write(&path.display().to_string(), &e))
 }
+
+/// Checks that `dir`, an output directory given on the command line, is one: a missing
+/// directory and a file in its place are both bad usage, each named as what it is.
+pub fn require_directory(dir: &std::path::Path) -> Result<(), Failure> {
+    if dir.is_dir() {
+        Ok(())
+    } else if dir.exists() {
+        Err(Failure::usage(format!(
+            "{}: not a directory",
+            dir.display()
+        )))
+    } else {
+        Err(Failure::usage(format!(
+            "{}: no such directory (create it first)",
+            dir.display()
+        )))
+    }
+}

@@ -13,12 +13,7 @@ use std::process::ExitCode;
 /// into `dir` (each file written beside its target and renamed, so it appears whole or not
 /// at all) and prints their paths, domain first.
 pub fn pass_through(family: &pass_through::Family, dir: &Path) -> Result<ExitCode, Failure> {
-    if !dir.is_dir() {
-        return Err(Failure::usage(format!(
-            "{}: not a directory",
-            dir.display()
-        )));
-    }
+    crate::output::require_directory(dir)?;
     let domain = dir.join(family.domain_file());
     let problem = dir.join(format!("{}.epddl", family.problem_name()));
     write_atomically(&domain, family.domain())?;
