@@ -26,24 +26,12 @@ fn task(bays: usize, scouts: usize, carriers: usize) -> GroundTask {
         Exchange::SemiPrivate,
         &Shape::scaled(bays, scouts, carriers),
     );
-    GroundTask::new(
-        "pass-through",
-        format!("b{bays}-s{scouts}-c{carriers}"),
-        domain.initial().clone(),
-        domain.actions().to_vec(),
-        domain.goal(),
-    )
+    domain.task(format!("b{bays}-s{scouts}-c{carriers}"))
 }
 
 /// The configurations measured: the baseline (every technique off) first.
 fn configs() -> Vec<(&'static str, PlannerConfig)> {
-    let off = PlannerConfig::new()
-        .with_relaxation(false)
-        .with_unsolvable_memo(false)
-        .with_size_bounds(false)
-        .with_commutation(false)
-        .with_depth_bound(false)
-        .with_symmetry(false);
+    let off = PlannerConfig::new().with_techniques(false);
     vec![
         ("all_off", off),
         ("symmetry", off.with_symmetry(true)),

@@ -30,13 +30,7 @@ fn expand_initial(task: &GroundTask) -> usize {
 fn pass_through(c: &mut Criterion) {
     let mut group = c.benchmark_group("search/pass-through");
     let domain = PassThrough::new(Exchange::SemiPrivate);
-    let task = GroundTask::new(
-        "pass-through",
-        "report",
-        domain.initial().clone(),
-        domain.actions().to_vec(),
-        domain.goal(),
-    );
+    let task = domain.task("report");
     group.bench_function("baseline_one_expansion", |b| {
         b.iter(|| black_box(expand_initial(&task)))
     });
@@ -44,13 +38,7 @@ fn pass_through(c: &mut Criterion) {
         b.iter(|| black_box(Planner::new(&task, PlannerConfig::new()).aostar().unwrap()))
     });
     let private = PassThrough::new(Exchange::Private);
-    let private = GroundTask::new(
-        "pass-through",
-        "private",
-        private.initial().clone(),
-        private.actions().to_vec(),
-        private.goal(),
-    );
+    let private = private.task("private");
     group.bench_function("aostar_private_lenient", |b| {
         let config = PlannerConfig::new().with_semantics(Semantics::Lenient);
         b.iter(|| black_box(Planner::new(&private, config).aostar().unwrap()))

@@ -59,13 +59,7 @@ fn pass_through(c: &mut Criterion) {
     let mut group = c.benchmark_group("symmetry/pass-through-4-3-1");
     group.sample_size(10);
     let domain = PassThrough::with_shape(Exchange::SemiPrivate, &Shape::scaled(4, 3, 1));
-    let task = GroundTask::new(
-        "pass-through",
-        "scaled",
-        domain.initial().clone(),
-        domain.actions().to_vec(),
-        domain.goal(),
-    );
+    let task = domain.task("scaled");
     for (name, on) in [("aostar_symmetry_off", false), ("aostar_symmetry_on", true)] {
         let config = PlannerConfig::new().with_symmetry(on);
         group.bench_function(name, |b| {

@@ -16,13 +16,7 @@ use proptest::prelude::*;
 
 /// Every technique on (the default), every one off, and each one on alone.
 fn configs(base: PlannerConfig) -> Vec<(&'static str, PlannerConfig)> {
-    let off = base
-        .with_relaxation(false)
-        .with_unsolvable_memo(false)
-        .with_size_bounds(false)
-        .with_commutation(false)
-        .with_depth_bound(false)
-        .with_symmetry(false);
+    let off = base.with_techniques(false);
     vec![
         ("all on", base),
         ("all off", off),

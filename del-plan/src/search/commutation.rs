@@ -590,24 +590,29 @@ mod tests {
             Event::epistemic("knows", knows.clone()),
             Event::epistemic("doubts", Formula::not(knows)),
         ];
-        let observers: Vec<(AgentId, ObserverRule)> = (0..4)
+        kind.build(
+            &format!("share-{speaker}-{hearer}-{k}"),
+            vocab(),
+            events,
+            &observers(&[speaker, hearer]),
+            None,
+        )
+        .unwrap()
+    }
+
+    /// The four agents' observers: `fully` observe fully, the others partially (they see
+    /// that the action happened, not how).
+    fn observers(fully: &[usize]) -> Vec<(AgentId, ObserverRule)> {
+        (0..4)
             .map(|a| {
-                let rule = if a == speaker || a == hearer {
+                let rule = if fully.contains(&a) {
                     Observer::Fully
                 } else {
                     Observer::Partially
                 };
                 (agent(a), rule.into())
             })
-            .collect();
-        kind.build(
-            &format!("share-{speaker}-{hearer}-{k}"),
-            vocab(),
-            events,
-            &observers,
-            None,
-        )
-        .unwrap()
+            .collect()
     }
 
     /// A semi-private sensing of atom `k` by `agent`, allowed while it does not know whether.
@@ -618,21 +623,11 @@ mod tests {
             Event::epistemic("pos", Formula::and([pre.clone(), atom(k)])),
             Event::epistemic("neg", Formula::and([pre, Formula::not(atom(k))])),
         ];
-        let observers: Vec<(AgentId, ObserverRule)> = (0..4)
-            .map(|a| {
-                let rule = if a == who {
-                    Observer::Fully
-                } else {
-                    Observer::Partially
-                };
-                (agent(a), rule.into())
-            })
-            .collect();
         kind.build(
             &format!("survey-{who}-{k}"),
             vocab(),
             events,
-            &observers,
+            &observers(&[who]),
             None,
         )
         .unwrap()

@@ -344,6 +344,20 @@ impl PlannerConfig {
         self
     }
 
+    /// Switches every search technique on or off at once: symmetry reduction, the
+    /// relaxation, AO*'s unsolvable memo, size bounds and depth bound, and commutation. The
+    /// one place that lists them, so that a measurement of "all off" (or of one technique
+    /// alone, on top of it) cannot miss a technique added later.
+    #[must_use]
+    pub fn with_techniques(self, on: bool) -> Self {
+        self.with_symmetry(on)
+            .with_relaxation(on)
+            .with_unsolvable_memo(on)
+            .with_size_bounds(on)
+            .with_commutation(on)
+            .with_depth_bound(on)
+    }
+
     /// Whether symmetry reduction was switched on or off, or `None` for the strategy's
     /// default (see [`with_symmetry`](Self::with_symmetry)).
     #[must_use]

@@ -9,7 +9,6 @@
 //! With `--case` only the cases named run; the `--no-…` switches turn the search's
 //! techniques off one by one, to measure each alone.
 
-use del_plan::ground_task::GroundTask;
 use del_plan::search::{Outcome, Planner, PlannerConfig};
 use pass_through::domain::{Exchange, PassThrough, Shape};
 use std::time::Duration;
@@ -69,13 +68,7 @@ fn main() {
             Exchange::SemiPrivate,
             &Shape::scaled(bays, scouts, carriers),
         );
-        let task = GroundTask::new(
-            "pass-through",
-            "scaled",
-            domain.initial().clone(),
-            domain.actions().to_vec(),
-            domain.goal(),
-        );
+        let task = domain.task("scaled");
         let (outcome, stats) = Planner::new(&task, config)
             .aostar()
             .expect("the task is well formed");

@@ -236,6 +236,19 @@ impl PassThrough {
                 .expect("the domain has delivered"),
         )
     }
+
+    /// The domain as a planning task of domain `pass-through` and the given problem name:
+    /// its initial state, its actions and [`goal`](Self::goal).
+    #[must_use]
+    pub fn task(&self, problem: impl Into<String>) -> del_plan::ground_task::GroundTask {
+        del_plan::ground_task::GroundTask::new(
+            "pass-through",
+            problem,
+            self.initial.clone(),
+            self.actions.clone(),
+            self.goal(),
+        )
+    }
 }
 
 fn add(vocab: &mut Vocabulary, predicate: &str, args: &[&str]) -> AtomId {

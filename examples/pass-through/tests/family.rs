@@ -107,13 +107,7 @@ fn scaled(bays: usize, scouts: usize, carriers: usize) -> GroundTask {
         Exchange::SemiPrivate,
         &Shape::scaled(bays, scouts, carriers),
     );
-    GroundTask::new(
-        "pass-through",
-        "scaled",
-        domain.initial().clone(),
-        domain.actions().to_vec(),
-        domain.goal(),
-    )
+    domain.task("scaled")
 }
 
 #[test]

@@ -14,13 +14,7 @@ use pass_through::tables::{TABLE_2_STEPS, TABLE_3_STEPS};
 
 fn task(exchange: Exchange) -> GroundTask {
     let d = PassThrough::new(exchange);
-    GroundTask::new(
-        "pass-through",
-        "open-unknown",
-        d.initial().clone(),
-        d.actions().to_vec(),
-        d.goal(),
-    )
+    d.task("open-unknown")
 }
 
 fn plan(task: &GroundTask, semantics: Semantics) -> Policy {
